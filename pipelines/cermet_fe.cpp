@@ -11,11 +11,15 @@
 // VTU + PVD and HDF5 + XDMF, σ_int on a regular grid (CSV + HDF5) and at the points of
 // [fe] sample_points, the interface gradients, and load_curve.csv / rve_curve.csv.
 // Runs serially or under mpirun (distributed mesh, Trilinos AMG-CG).
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <mpi.h>
 
 #include "cermet/fe/fe_run.hpp"
 #include "cermet/io/errors.hpp"
@@ -83,7 +87,10 @@ int main(int argc, char** argv) {
   // Only rank 0 echoes the scene and prints progress.
   std::vector<char*> args(argv, argv + argc);
   static char quiet[] = "--quiet";
-  if (fe::ParallelSession::rank() > 0) args.push_back(quiet);
+  const bool has_quiet = std::any_of(args.begin() + 1, args.end(), [](const char* a) {
+    return std::strcmp(a, "--quiet") == 0 || std::strcmp(a, "-q") == 0;
+  });
+  if (fe::ParallelSession::rank() > 0 && !has_quiet) args.push_back(quiet);
 
   cli::Program program;
   program.name = "cermet-fe";
@@ -98,5 +105,9 @@ int main(int argc, char** argv) {
     desc.add_options()("bench", "print DoFs, assembly and solve time and Newton iterations");
   };
   program.body = body;
-  return cli::run_program(program, static_cast<int>(args.size()), args.data());
+  const int code = cli::run_program(program, static_cast<int>(args.size()), args.data());
+  // A rank that fails alone (an error only it saw) would leave the others waiting in a collective
+  // forever: with more than one rank, a failure ends the whole job with its exit code.
+  if (code != io::kExitOk && fe::ParallelSession::size() > 1) MPI_Abort(MPI_COMM_WORLD, code);
+  return code;
 }

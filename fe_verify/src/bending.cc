@@ -72,10 +72,10 @@ class BendingProblem : public ElastoplasticProblem {
   void after_assembly() override;
   std::string describe_state(double load) const override;
   /// A regularised iterate is never accepted as converged.
-  double extra_residual() const override {
+  bool iterate_admissible() const override {
     for (const auto& c : cylinders_)
-      if (c.regularise) return 1.0;
-    return 0.0;
+      if (c.regularise) return false;
+    return true;
   }
 
   double mandrel_force() const { return -cylinders_[2].force_on_specimen_N_per_m[1]; }

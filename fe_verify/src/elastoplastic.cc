@@ -25,6 +25,10 @@ namespace cermet::fe {
 
 using namespace dealii;
 
+namespace {
+constexpr int kMaxLineSearchSteps = 6;  // α down to 1/64
+}
+
 // ------------------------------------------------------------------------ ParallelSession ----
 
 struct ParallelSession::Impl {
@@ -164,11 +168,25 @@ void ElastoplasticProblem::setup_dofs() {
   if (periodic_)
     for (auto& b : macro_coupling_) b.reinit(locally_owned_dofs_, mpi_communicator_);
 
+  const auto& ls = settings_.linear;
+  use_direct_ = ls.solver == LinearSolver::Direct ||
+                (ls.solver == LinearSolver::Auto && dof_handler_.n_dofs() <= ls.direct_max_dofs &&
+                 Utilities::MPI::n_mpi_processes(mpi_communicator_) == 1);
   // AMG needs the rigid translations (the near null space) of the elasticity operator.
   DoFTools::extract_constant_modes(dof_handler_, ComponentMask(dim, true), constant_modes_);
 }
 
 void ElastoplasticProblem::setup_quadrature_point_data() {
+  // Every cell of the pixel-aligned grid is a translate of every other: the strain operators
+  // B̄_i(x_q) and the weights are the same in all cells, so they are computed once.
+  {
+    FEValues<dim> reference(mapping_, fe_, quadrature_,
+                            update_gradients | update_quadrature_points | update_JxW_values);
+    reference.reinit(dof_handler_.begin_active());
+    strain_operators_.resize(fe_.n_dofs_per_cell() * quadrature_.size());
+    strain_operators(reference, strain_operators_);
+    JxW_ = reference.get_JxW_values();
+  }
   FEValues<dim> fe_values(mapping_, fe_, quadrature_, update_quadrature_points);
   for (const auto& cell : triangulation_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
@@ -192,12 +210,13 @@ void ElastoplasticProblem::setup() {
   setup_quadrature_point_data();
   timings_.setup_s += timer.wall_time();
   if (!context_.quiet && is_root())
-    std::fprintf(stderr, "cermet-fe: %s: %u cells of %.4g um (%d x %d), Q%d, %s, %s, %lu DoFs on %u rank(s)\n",
+    std::fprintf(stderr, "cermet-fe: %s: %u cells of %.4g um (%d x %d), Q%d, %s, %s, %lu DoFs on %u rank(s), %s\n",
                  label_.c_str(), triangulation_.n_global_active_cells(), cell_size_m_ * 1e6,
                  cells_x_, cells_y_, settings_.degree, scene::to_string(settings_.specimen.plane),
                  settings_.bbar ? "B-bar" : "standard dilatation",
                  static_cast<unsigned long>(dof_handler_.n_dofs()),
-                 Utilities::MPI::n_mpi_processes(mpi_communicator_));
+                 Utilities::MPI::n_mpi_processes(mpi_communicator_),
+                 use_direct_ ? "direct solver" : "AMG-CG");
 }
 
 void ElastoplasticProblem::pin_vertex(AffineConstraints<double>& constraints,
@@ -295,14 +314,13 @@ void ElastoplasticProblem::assemble_system() {
   }
   before_assembly();
 
-  FEValues<dim> fe_values(mapping_, fe_, quadrature_,
-                          update_gradients | update_quadrature_points | update_JxW_values);
   const unsigned n = fe_.n_dofs_per_cell(), nq = quadrature_.size();
   FullMatrix<double> cell_matrix(n, n);
   dealii::Vector<double> cell_rhs(n), cell_scale(n), local_u(n);
   std::array<dealii::Vector<double>, 3> cell_coupling;
   for (auto& c : cell_coupling) c.reinit(n);
-  std::vector<Mandel4> B(n * nq), CB(n);
+  const std::vector<Mandel4>& B = strain_operators_;
+  std::vector<Mandel4> CB(n);
   std::vector<types::global_dof_index> dofs(n);
   const Mandel4 macro = macro_strain();
   const auto plane = settings_.specimen.plane;
@@ -310,9 +328,7 @@ void ElastoplasticProblem::assemble_system() {
 
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
-    fe_values.reinit(cell);
     cell->get_dof_values(solution_, local_u);
-    strain_operators(fe_values, B);
     cell_matrix = 0;
     cell_rhs = 0;
     cell_scale = 0;
@@ -329,7 +345,7 @@ void ElastoplasticProblem::assemble_system() {
       point.stress = response.stress;
       point.yielded = response.yielded;
 
-      const double w = fe_values.JxW(q);
+      const double w = JxW_[q];
       for (unsigned i = 0; i < n; ++i) CB[i] = multiply(response.tangent, B[i * nq + q]);
       for (unsigned i = 0; i < n; ++i) {
         const double f = dot(B[i * nq + q], response.stress) * w;
@@ -378,9 +394,9 @@ void ElastoplasticProblem::assemble_system() {
 
 void ElastoplasticProblem::prepare_linear_solver() {
   Timer timer;
-  if (settings_.linear.solver == LinearSolver::Direct) {
+  if (use_direct_) {
     direct_ = std::make_unique<TrilinosWrappers::SolverDirect>(
-        direct_control_, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Klu"));
+        direct_control_, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
     direct_->initialize(system_matrix_);
   } else {
     // Settings of step-42 for vector-valued Q2 elasticity.
@@ -399,7 +415,7 @@ void ElastoplasticProblem::prepare_linear_solver() {
 unsigned ElastoplasticProblem::solve_linear(const Vector& b, Vector& x, double relative_tolerance) {
   Timer timer;
   unsigned iterations = 1;
-  if (settings_.linear.solver == LinearSolver::Direct) {
+  if (use_direct_) {
     direct_->solve(x, b);
   } else {
     SolverControl control(settings_.linear.max_iterations, relative_tolerance * b.l2_norm());
@@ -414,19 +430,15 @@ unsigned ElastoplasticProblem::solve_linear(const Vector& b, Vector& x, double r
   return iterations;
 }
 
-void ElastoplasticProblem::apply_update(Vector& update) {
+void ElastoplasticProblem::compute_newton_update(double linear_tolerance, Vector& update) {
+  prepare_linear_solver();
+  solve_linear(system_rhs_, update, linear_tolerance);
   constraints_.distribute(update);
-  Vector owned(locally_owned_dofs_, mpi_communicator_);
-  owned = solution_;
-  owned += update;
-  solution_ = owned;
 }
 
-void ElastoplasticProblem::compute_newton_update(double linear_tolerance) {
-  prepare_linear_solver();
-  Vector update(locally_owned_dofs_, mpi_communicator_);
-  solve_linear(system_rhs_, update, linear_tolerance);
-  apply_update(update);
+double ElastoplasticProblem::merit() const {
+  const double r = system_rhs_.l2_norm(), e = extra_residual_norm();
+  return std::sqrt(r * r + e * e);
 }
 
 // Newton's method for one load increment. Convergence is measured by the residual scaled with
@@ -434,32 +446,35 @@ void ElastoplasticProblem::compute_newton_update(double linear_tolerance) {
 // load level, and non-zero even when the nodal forces cancel, as in a homogeneous RVE), together
 // with the scaled residual of any macro equations. The linear solves use a forcing term that
 // follows the residual (Eisenstat & Walker), which keeps the convergence quadratic without
-// solving the early iterations to round-off.
+// solving the early iterations to round-off. A backtracking line search on |r| damps the
+// overshoots of contact and plastic active-set changes far from the solution; near it the full
+// step is always taken, so the quadratic rate is untouched.
 bool ElastoplasticProblem::newton(double load) {
   set_load(load);
   NewtonRecord record;
   record.load_to = load;
   current_linear_iterations_ = 0;
   const auto& ns = settings_.newton;
-  double first = 0;
-  for (int iteration = 0;; ++iteration) {
-    assemble_system();
+  const auto scaled_residual = [&]() {
     const double r = system_rhs_.l2_norm(), s = force_scale_.l2_norm();
-    double rho = s > 0 ? r / s : (r > 0 ? 1.0 : 0.0);
-    rho = std::max(rho, extra_residual());
+    return std::max(s > 0 ? r / s : (r > 0 ? 1.0 : 0.0), extra_residual());
+  };
+  assemble_system();
+  double rho = scaled_residual(), phi = merit(), first = rho;
+  Vector update(locally_owned_dofs_, mpi_communicator_), start(locally_owned_dofs_, mpi_communicator_);
+  for (int iteration = 0;; ++iteration) {
     record.residuals.push_back(rho);
     if (std::getenv("CERMET_FE_DEBUG") && is_root())
-      std::fprintf(stderr, "  newton %d: |r| = %.3e, scale = %.3e, rho = %.3e, extra = %.3e\n",
-                   iteration, r, s, rho, extra_residual());
-    if (!std::isfinite(rho)) {
+      std::fprintf(stderr, "  newton %d: rho = %.3e, merit = %.3e, admissible %d\n", iteration, rho,
+                   phi, int(iterate_admissible()));
+    if (!std::isfinite(rho) || !std::isfinite(phi)) {
       record.failure = "the residual is not finite";
       break;
     }
-    if (rho <= ns.tolerance) {
+    if (rho <= ns.tolerance && iterate_admissible()) {
       record.converged = true;
       break;
     }
-    if (iteration == 0) first = rho;
     if (iteration >= ns.max_iterations) {
       std::ostringstream os;
       os << "no convergence in " << ns.max_iterations << " iterations (scaled residual " << rho
@@ -473,7 +488,8 @@ bool ElastoplasticProblem::newton(double load) {
     }
     const double eta = std::clamp(0.1 * rho, settings_.linear.tolerance_floor, 1e-3);
     try {
-      compute_newton_update(eta);
+      update = 0;
+      compute_newton_update(eta, update);
     } catch (const SolverControl::NoConvergence& e) {
       std::ostringstream os;
       os << "the linear solver did not converge (" << e.last_step << " iterations, residual "
@@ -482,6 +498,23 @@ bool ElastoplasticProblem::newton(double load) {
       break;
     }
     ++timings_.newton_iterations;
+    // Line search: u = u_k + α du with α = 1, 1/2, ... until |r| decreases (Armijo, 1e-4).
+    start = solution_;
+    double alpha = 1.0;
+    for (int trial = 0;; ++trial) {
+      Vector next(start);
+      next.add(alpha, update);
+      solution_ = next;
+      apply_extra_update(alpha);
+      assemble_system();
+      const double phi_next = merit();
+      if (phi_next <= (1.0 - 1e-4 * alpha) * phi || trial == kMaxLineSearchSteps) {
+        phi = phi_next;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    rho = scaled_residual();
   }
   record.linear_iterations = current_linear_iterations_;
   newton_records_.push_back(record);
@@ -661,6 +694,7 @@ nlohmann::json ElastoplasticProblem::describe_discretisation() const {
           {"dofs", dof_handler_.n_dofs()},
           {"quadrature_points", triangulation_.n_global_active_cells() * quadrature_.size()},
           {"dilatation", settings_.bbar ? "bbar" : "standard"},
+          {"linear_solver", use_direct_ ? "direct (Amesos MUMPS)" : "CG + Trilinos AMG"},
           {"plane", scene::to_string(settings_.specimen.plane)},
           {"periodic", periodic_},
           {"mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator_)}};
@@ -669,18 +703,18 @@ nlohmann::json ElastoplasticProblem::describe_discretisation() const {
 nlohmann::json ElastoplasticProblem::describe_newton() const {
   nlohmann::json steps = nlohmann::json::array();
   int max_iterations = 0;
-  double best_order = 0;
+  double max_constant = 0;
   for (const auto& r : newton_records_) {
     const int its = static_cast<int>(r.residuals.size()) - 1;
     max_iterations = std::max(max_iterations, its);
-    // Observed order q_k = log(ρ_{k+1}/ρ_k) / log(ρ_k/ρ_{k−1}); 2 for Newton's quadratic rate.
-    nlohmann::json orders = nlohmann::json::array();
-    for (std::size_t k = 1; k + 1 < r.residuals.size(); ++k) {
-      const double a = r.residuals[k - 1], b = r.residuals[k], c = r.residuals[k + 1];
-      if (a > 0 && b > 0 && c > 0 && b < a) {
-        const double q = std::log(c / b) / std::log(b / a);
-        orders.push_back(q);
-        if (r.converged) best_order = std::max(best_order, q);
+    // Quadratic convergence: ρ_{k+1} ≈ C ρ_k² with C bounded in the asymptotic range (ρ_k ≤ 1e-3,
+    // ρ_{k+1} above round-off). A linear rate r would give C = r/ρ_k, growing without bound.
+    nlohmann::json constants = nlohmann::json::array();
+    for (std::size_t k = 0; k + 1 < r.residuals.size(); ++k) {
+      const double a = r.residuals[k], b = r.residuals[k + 1];
+      if (a <= 1e-3 && a > 0 && b >= 1e-14) {
+        constants.push_back(b / (a * a));
+        if (r.converged) max_constant = std::max(max_constant, b / (a * a));
       }
     }
     steps.push_back({{"load_from", r.load_from},
@@ -689,12 +723,12 @@ nlohmann::json ElastoplasticProblem::describe_newton() const {
                      {"iterations", its},
                      {"linear_iterations", r.linear_iterations},
                      {"residuals", r.residuals},
-                     {"observed_orders", orders},
+                     {"quadratic_constants", constants},
                      {"failure", r.failure}});
   }
   return {{"increments", steps},
           {"max_iterations_per_increment", max_iterations},
-          {"best_observed_order", best_order},
+          {"max_quadratic_constant", max_constant},
           {"tolerance", settings_.newton.tolerance}};
 }
 

@@ -137,8 +137,8 @@ class ElastoplasticProblem {
   void prepare_linear_solver();
   /// Solves K x = b to the relative tolerance; returns the iterations.
   unsigned solve_linear(const Vector& b, Vector& x, double relative_tolerance);
-  /// Adds a correction (owned vector, constraints not yet distributed) to the solution.
-  void apply_update(Vector& update);
+  /// Merit of the current iterate for the line search: |r| and the macro residual (same units).
+  double merit() const;
   /// Pins the displacement components in `components` at the mesh vertex nearest to `point`
   /// (for the rigid-body modes); every rank that sees the vertex adds the same constraint.
   void pin_vertex(dealii::AffineConstraints<double>& constraints, const dealii::Point<dim>& point,
@@ -161,8 +161,15 @@ class ElastoplasticProblem {
   virtual void after_assembly() {}
   /// Scaled residual of extra (macro) equations, 0 if none.
   virtual double extra_residual() const { return 0; }
-  /// Computes and applies the Newton correction; the default solves K du = −r.
-  virtual void compute_newton_update(double linear_tolerance);
+  /// Absolute residual of the extra equations in the units of |r|, for the merit.
+  virtual double extra_residual_norm() const { return 0; }
+  /// False while the iterate must not be accepted, whatever its residual (regularised contact).
+  virtual bool iterate_admissible() const { return true; }
+  /// Computes the Newton correction of the displacement (constraints distributed); the default
+  /// solves K du = −r. Problems with extra unknowns compute theirs too (see apply_extra_update).
+  virtual void compute_newton_update(double linear_tolerance, Vector& update);
+  /// Sets the extra unknowns to their value at the start of the line search + alpha × update.
+  virtual void apply_extra_update(double /*alpha*/) {}
   virtual void save_converged_state() {}
   virtual void restore_converged_state() {}
   /// Predictor of extra unknowns: x ← x_c + factor·(x_c − x_prev).
@@ -207,9 +214,13 @@ class ElastoplasticProblem {
   Mandel4 stress_integral_{};
   double stress_magnitude_integral_ = 0, area_ = 0;
 
+  bool use_direct_ = false;  ///< the resolved fe.linear_solver
   std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg_;
   dealii::SolverControl direct_control_;
   std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_;
+
+  std::vector<Mandel4> strain_operators_;  ///< B̄_i(x_q) (Mandel), index i·n_q + q; same in every cell
+  std::vector<double> JxW_;
 
   std::vector<NewtonRecord> newton_records_;
   Timings timings_;

@@ -76,7 +76,11 @@ class RveProblem : public ElastoplasticProblem {
     pin_vertex(c, Point<2>(0.5 * (x0_m_ + x1_m_), 0.5 * (y0_m_ + y1_m_)), {0, 1});
   }
   double extra_residual() const override;
-  void compute_newton_update(double linear_tolerance) override;
+  double extra_residual_norm() const override;
+  void compute_newton_update(double linear_tolerance, Vector& update) override;
+  void apply_extra_update(double alpha) override {
+    for (int j = 0; j < 3; ++j) macro_[j] = macro_start_[j] + alpha * macro_update_[j];
+  }
   void save_converged_state() override {
     previous_macro_ = converged_macro_;
     converged_macro_ = macro_;
@@ -98,6 +102,7 @@ class RveProblem : public ElastoplasticProblem {
   }
 
   std::array<double, 3> macro_{}, converged_macro_{}, previous_macro_{};
+  std::array<double, 3> macro_start_{}, macro_update_{};  ///< of the current line search
   std::array<bool, 3> free_{false, true, true};  ///< uniaxial stress: Σ_yy = Σ_xy = 0
   std::vector<CurvePoint> curve_;
 };
@@ -109,7 +114,15 @@ double RveProblem::extra_residual() const {
   return stress_magnitude_integral_ > 0 ? worst / stress_magnitude_integral_ : (worst > 0 ? 1.0 : 0.0);
 }
 
-void RveProblem::compute_newton_update(double eta) {
+double RveProblem::extra_residual_norm() const {
+  // g_j = ∫ σ:E_j has the units of |r| times a length: divide by √|Y|.
+  double sum = 0;
+  for (int j = 0; j < 3; ++j)
+    if (free_[j]) sum += macro_stress_[j] * macro_stress_[j];
+  return area_ > 0 ? std::sqrt(sum / area_) : 0.0;
+}
+
+void RveProblem::compute_newton_update(double eta, Vector& update) {
   prepare_linear_solver();
   std::vector<unsigned> f;
   for (unsigned j = 0; j < 3; ++j)
@@ -131,11 +144,14 @@ void RveProblem::compute_newton_update(double eta) {
     Sinv.invert(S);
     Sinv.vmult(dE, rhs);
   }
+  macro_start_ = macro_;
+  macro_update_ = {};
   for (unsigned a = 0; a < f.size(); ++a) {
     y.add(-dE(a), X[a]);
-    macro_[f[a]] += dE(a);
+    macro_update_[f[a]] = dE(a);
   }
-  apply_update(y);
+  constraints_.distribute(y);
+  update = y;
 }
 
 std::string RveProblem::describe_state(double) const {

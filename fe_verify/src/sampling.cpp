@@ -123,14 +123,14 @@ nlohmann::json statistics(std::vector<double> v) {
   if (v.empty()) return j;
   std::sort(v.begin(), v.end());
   const auto quantile = [&](double q) {
-    const double pos = q * (v.size() - 1);
+    const double pos = q * static_cast<double>(v.size() - 1);
     const std::size_t k = static_cast<std::size_t>(pos);
-    const double t = pos - k;
+    const double t = pos - static_cast<double>(k);
     return k + 1 < v.size() ? (1 - t) * v[k] + t * v[k + 1] : v[k];
   };
   double sum = 0;
   for (double x : v) sum += x;
-  j["mean"] = sum / v.size();
+  j["mean"] = sum / static_cast<double>(v.size());
   j["median"] = quantile(0.5);
   j["p10"] = quantile(0.1);
   j["p90"] = quantile(0.9);

@@ -35,13 +35,15 @@ void declare_fe_parameters(io::ParameterSchema& s) {
            "bbar: dilatation projected onto P(k-1) per cell (Q2/P1, no volumetric locking); auto: "
            "bbar in plane strain, standard in plane stress (no incompressibility constraint)");
   s.integer("fe.load_steps", 20, 1, 100000, "Equal load increments to the final load");
-  s.integer("fe.newton_max_iterations", 20, 1, 500, "Newton iterations per load increment");
+  s.integer("fe.newton_max_iterations", 40, 1, 500,
+            "Newton iterations per load increment (establishing the first contact takes ~10)");
   s.real("fe.newton_tolerance", 1e-10, 0.0, 1e-2, "",
          "Converged when |residual| <= tolerance * |force scale| (and the macro equations)", true);
   s.integer("fe.max_cutbacks", 8, 0, 40,
             "Halvings of a load increment that fails to converge before the run stops (exit 3)");
-  s.choice("fe.linear_solver", "cg_amg", {"cg_amg", "direct"},
-           "cg_amg: CG with Trilinos AMG (parallel, large meshes); direct: Amesos KLU (small)");
+  s.choice("fe.linear_solver", "auto", {"auto", "cg_amg", "direct"},
+           "cg_amg: CG with Trilinos AMG (parallel, large meshes); direct: Amesos MUMPS (small); "
+           "auto: direct up to 100k DoFs on one rank, else cg_amg");
   s.real("fe.linear_tolerance", 1e-12, 1e-16, 1e-2, "",
          "Floor of the relative CG tolerance (the forcing term follows the Newton residual)");
   s.real("fe.contact_penalty", 10.0, 0.0, 1e8, "",
@@ -105,7 +107,10 @@ Settings read_settings(const io::Parameters& p) {
   s.newton.max_iterations = static_cast<int>(p.integer("fe.newton_max_iterations"));
   s.newton.tolerance = p.real("fe.newton_tolerance");
   s.newton.max_cutbacks = static_cast<int>(p.integer("fe.max_cutbacks"));
-  s.linear.solver = p.text("fe.linear_solver") == "direct" ? LinearSolver::Direct : LinearSolver::CgAmg;
+  const std::string ls = p.text("fe.linear_solver");
+  s.linear.solver = ls == "direct"   ? LinearSolver::Direct
+                    : ls == "cg_amg" ? LinearSolver::CgAmg
+                                     : LinearSolver::Auto;
   s.linear.tolerance_floor = p.real("fe.linear_tolerance");
   s.load_steps = static_cast<int>(p.integer("fe.load_steps"));
   s.contact_penalty = p.real("fe.contact_penalty");
@@ -146,7 +151,9 @@ nlohmann::json to_json(const Settings& s) {
   j["dilatation"] = s.bbar ? "bbar" : "standard";
   j["load_steps"] = s.load_steps;
   j["newton_tolerance"] = s.newton.tolerance;
-  j["linear_solver"] = s.linear.solver == LinearSolver::Direct ? "direct" : "cg_amg";
+  j["linear_solver"] = s.linear.solver == LinearSolver::Direct  ? "direct"
+                       : s.linear.solver == LinearSolver::CgAmg ? "cg_amg"
+                                                                : "auto";
   return j;
 }
 

@@ -19,17 +19,18 @@
 namespace cermet::fe {
 
 enum class Problem { Rve, Bending };
-enum class LinearSolver { CgAmg, Direct };
+enum class LinearSolver { Auto, CgAmg, Direct };
 
 struct NewtonSettings {
-  int max_iterations = 20;
+  int max_iterations = 40;
   double tolerance = 1e-10;        ///< on the scaled residual (see ElastoplasticProblem::newton)
   int max_cutbacks = 8;            ///< halvings of one load increment before giving up
   double divergence_factor = 1e6;  ///< residual growth that counts as divergence
 };
 
 struct LinearSettings {
-  LinearSolver solver = LinearSolver::CgAmg;
+  LinearSolver solver = LinearSolver::Auto;
+  unsigned direct_max_dofs = 100000;  ///< auto: direct below this size on one rank
   double tolerance_floor = 1e-12;  ///< smallest relative CG tolerance of the forcing term
   int max_iterations = 10000;
 };

@@ -1,0 +1,47 @@
+#!/usr/bin/python3
+"""Checks that cermet-fe runs left complete outputs: summary.json with status complete, the
+ParaView records (PVD, XDMF) naming files that exist, the grid (CSV + HDF5 with the expected
+datasets) and, for bending, load_curve.csv and the samples at the given points."""
+import json
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import h5py
+
+
+def check(cond, what):
+    if not cond:
+        print("FAIL:", what)
+        sys.exit(1)
+
+
+for out in sys.argv[1:]:
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    check(summary["status"] == "complete", f"{out}: status")
+    results = summary["results"]
+    bending = "bending" in results
+    base = "bending" if bending else "rve"
+    # PVD: every referenced .pvtu exists, and each .pvtu's pieces exist.
+    pvd = ET.parse(os.path.join(out, base + ".pvd")).getroot()
+    for ds in pvd.iter("DataSet"):
+        pvtu = os.path.join(out, ds.get("file"))
+        check(os.path.exists(pvtu), f"{pvtu} missing")
+        for piece in ET.parse(pvtu).getroot().iter("Piece"):
+            check(os.path.exists(os.path.join(out, piece.get("Source"))), f"piece of {pvtu}")
+    xdmf = open(os.path.join(out, base + ".xdmf")).read()
+    check(".h5:" in xdmf, f"{out}: xdmf names no HDF5 data")
+    with h5py.File(os.path.join(out, "grid.h5")) as g:
+        for name in ["sigma_int_MPa", "dsigma_int_dx_MPa_per_um", "sigma_zz_MPa", "ux_um"]:
+            check(name in g, f"grid.h5 lacks {name}")
+        check(g["sigma_int_MPa"].ndim == 2, "grid dataset is 2D")
+    check(os.path.exists(os.path.join(out, "grid.csv")), "grid.csv")
+    check(not any(n.startswith(".staging") for n in os.listdir(out)), f"{out}: staging folder left")
+    if bending:
+        check(os.path.exists(os.path.join(out, "load_curve.csv")), "load_curve.csv")
+        check(os.path.exists(os.path.join(out, "samples.csv")), "samples.csv")
+        check(results["bending"]["postprocess"]["sample_points"]["found"] > 0, "samples found")
+        check(results["bending"]["postprocess"]["interface_gradient"]["edges"] > 0, "interface edges")
+    else:
+        check("hardening_slope_ratio_compare_to_main" in results["rve"], "narrow vs wide ratio")
+    print(out, "complete")
