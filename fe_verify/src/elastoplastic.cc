@@ -614,8 +614,8 @@ std::string ElastoplasticProblem::describe_state(double) const {
 
 void ElastoplasticProblem::progress(double fraction, const std::string& text) const {
   if (context_.quiet || !is_root()) return;
-  io::Progress line("cermet-fe", false, 0.0);
-  line.update(std::clamp(fraction, 0.0, 1.0), text);
+  if (!progress_line_) progress_line_ = std::make_unique<io::Progress>("cermet-fe", false, 0.0);
+  progress_line_->update(std::clamp(fraction, 0.0, 1.0), text);
 }
 
 double ElastoplasticProblem::plastic_area_fraction() const {

@@ -27,11 +27,13 @@
 
 #include <functional>
 #include <memory>
+
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "cermet/io/progress.hpp"
 #include "cermet/fe/fe_run.hpp"
 #include "settings.h"
 
@@ -145,6 +147,8 @@ class ElastoplasticProblem {
                   const std::vector<unsigned>& components) const;
   /// Line on stderr (rank 0, unless quiet).
   void progress(double fraction, const std::string& text) const;
+  /// One progress line for the whole run (its elapsed time and ETA count from the first step).
+  mutable std::unique_ptr<io::Progress> progress_line_;
 
   // ---- Hooks of the problems ----
   /// Sets the load factor (macro strain, mandrel position).

@@ -51,7 +51,7 @@ def main():
         rows = list(csv.DictReader(f))
 
     fig, ax = plt.subplots(figsize=(6.8, 4.6))
-    floor = a.tolerance / 100  # errors of exactly 0 are drawn here (log axis)
+    floor = a.tolerance / 100  # smaller errors (and exact zeros) are drawn here (log axis)
     for metric, (label, marker) in METRICS.items():
         xs, ys = [], []
         for r in rows:

@@ -1,0 +1,240 @@
+#include "compare/comparison.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "cermet/io/errors.hpp"
+#include "compare/curves.hpp"
+#include "compare/table.hpp"
+
+namespace cermet::compare {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw io::InputError(io::input_message(file.string(), "json", "cannot read the file",
+                                           "the summary.json of a complete run"));
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw io::InputError(io::input_message(file.string(), "json", e.what(), "valid JSON"));
+  }
+}
+
+nlohmann::json make_check(const std::string& name, double value, const std::string& relation,
+                          double tolerance, const std::string& why) {
+  const bool ok = std::isfinite(value) && (relation == "<=" ? value <= tolerance : value >= tolerance);
+  return {{"name", name},         {"value", value}, {"relation", relation},
+          {"tolerance", tolerance}, {"passed", ok},  {"why", why}};
+}
+
+namespace {
+
+/// JSON number or null (NaN and infinities are not JSON).
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+/// A JSON value at a pointer, or null.
+nlohmann::json at(const nlohmann::json& j, const std::string& pointer) {
+  const nlohmann::json::json_pointer p(pointer);
+  return j.contains(p) ? j.at(p) : nlohmann::json(nullptr);
+}
+
+double ratio(const nlohmann::json& a, const nlohmann::json& b) {
+  if (!a.is_number() || !b.is_number() || b.get<double>() == 0) return NAN;
+  return a.get<double>() / b.get<double>();
+}
+
+PointField column_field(const Table& t, const char* x, const char* y, const char* value) {
+  PointField f;
+  f.x_m = t.column(x);
+  f.y_m = t.column(y);
+  f.value = t.column(value);
+  for (auto& v : f.x_m) v *= 1e-6;
+  for (auto& v : f.y_m) v *= 1e-6;
+  return f;
+}
+
+/// FE samples whose point was not found in the mesh carry no value.
+void drop_not_found(PointField& f, const Table& t) {
+  const auto& found = t.column("found");
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (found[k] == 0) f.value[k] = NAN;
+}
+
+void write_fields_csv(const fs::path& file, const Grid& g, const std::vector<double>& mca,
+                      const std::vector<double>& fe, const std::vector<std::uint8_t>& mask) {
+  std::ofstream out(file);
+  out << "# sigma_int smoothed onto the comparison grid: nx = " << g.nx << ", ny = " << g.ny
+      << ", spacing_um = " << g.spacing_m * 1e6 << " (x fastest, row 0 at the bottom)\n";
+  out << "i,j,x_um,y_um,mca_MPa,fe_MPa,difference_MPa,compared\n";
+  char buf[200];
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = g.index(i, j);
+      std::snprintf(buf, sizeof buf, "%d,%d,%.4f,%.4f,%.6g,%.6g,%.6g,%d\n", i, j, g.x(i) * 1e6,
+                    g.y(j) * 1e6, mca[k], fe[k], mca[k] - fe[k], int(mask[k]));
+      out << buf;
+    }
+  if (!out) throw io::InputError(io::input_message(file.string(), "output", "cannot write", ""));
+}
+
+}  // namespace
+
+nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
+                               const BendingComparisonSettings& s, const fs::path& out_dir) {
+  const Table mca = Table::read_csv(mca_dir / "stress_at_comparison_angle.csv");
+  const Table fe_grid = Table::read_csv(fe_dir / "grid.csv");
+  const Table fe_points = Table::read_csv(fe_dir / "samples.csv");
+  const nlohmann::json mca_summary = read_json(mca_dir / "summary.json");
+  const nlohmann::json fe_summary = read_json(fe_dir / "summary.json");
+  if (fe_points.rows() != mca.rows())
+    throw io::InputError(io::input_message(
+        (fe_dir / "samples.csv").string(), "fe.sample_points",
+        std::to_string(fe_points.rows()) + " samples for " + std::to_string(mca.rows()) + " automata",
+        "the FE sampled at every automaton centre of " +
+            (mca_dir / "stress_at_comparison_angle.csv").string()));
+
+  // Reference coordinates: the FE is small-strain, its field lives on the undeformed specimen.
+  const PointField mca_field = column_field(mca, "x_ref_um", "y_ref_um", "sigma_int_MPa");
+  PointField fe_field = column_field(fe_grid, "x_um", "y_um", "sigma_int_MPa");
+  drop_not_found(fe_field, fe_grid);
+  PointField fe_at_automata = mca_field;  // FE values at the automaton centres
+  fe_at_automata.value = fe_points.column("sigma_int_MPa");
+  drop_not_found(fe_at_automata, fe_points);
+
+  const Grid grid = specimen_grid(s.width_m, s.height_m, s.grid_spacing_m);
+  const Region region{s.width_m, s.height_m, s.cylinders, s.clearance_m};
+  const auto mask = region_mask(grid, region);
+  const double separation = 4.0 * s.smoothing_length_m;
+
+  const auto mca_smooth = smooth_onto_grid(mca_field, grid, s.smoothing_length_m);
+  const auto fe_smooth = smooth_onto_grid(fe_field, grid, s.smoothing_length_m);
+  const auto main = compare_on_grid(grid, mca_smooth, fe_smooth, mask, s.extremes, separation);
+  // The same kernel on the FE values at the automaton centres: what remains of the difference
+  // when both fields are sampled at the same points (the sampling's share of it).
+  const auto same_points = compare_on_grid(
+      grid, mca_smooth, smooth_onto_grid(fe_at_automata, grid, s.smoothing_length_m), mask,
+      s.extremes, separation);
+  fs::create_directories(out_dir);
+  write_fields_csv(out_dir / "fields.csv", grid, mca_smooth, fe_smooth, mask);
+
+  nlohmann::json sensitivity = nlohmann::json::array();
+  for (double l : s.sensitivity_lengths_m) {
+    const auto d = compare_on_grid(grid, smooth_onto_grid(mca_field, grid, l),
+                                   smooth_onto_grid(fe_field, grid, l), mask, 0, 0);
+    sensitivity.push_back({{"smoothing_length_um", l * 1e6},
+                           {"smoothing_length_d", l / s.automaton_size_m},
+                           {"relative_l2", d.relative_l2},
+                           {"pearson", d.pearson}});
+  }
+
+  // Interface gradients: the common operator on both fields at the automaton centres.
+  const auto pairs = interface_pairs(mca_field, mca.column("tic_fraction"), s.automaton_size_m,
+                                     s.gradient_region);
+  nlohmann::json j;
+  j["angles_deg"] = {{"mca", at(mca_summary, "/results/comparison_state/bending_angle_deg")},
+                     {"fe", at(fe_summary, "/results/bending/final/bending_angle_deg")}};
+  j["smoothing"] = {
+      {"kernel", "Gaussian, standard deviation l, normalised weights (local weighted mean), "
+                 "sources within 3 l"},
+      {"length_um", s.smoothing_length_m * 1e6},
+      {"length_d", s.smoothing_length_m / s.automaton_size_m},
+      {"automaton_size_um", s.automaton_size_m * 1e6},
+      {"grid", {{"nx", grid.nx}, {"ny", grid.ny}, {"spacing_um", grid.spacing_m * 1e6}}},
+      {"sources",
+       {{"mca", "sigma_int of every automaton at its reference centre"},
+        {"fe", "sigma_int on the FE's regular grid (grid.csv)"}}}};
+  j["region"] = {{"clearance_um", s.clearance_m * 1e6},
+                 {"rule", "inside the specimen and at least clearance_um from the surface of every "
+                          "support and of the mandrel (reference positions)"},
+                 {"grid_points", main.points}};
+  j["sigma_int"] = to_json(main, "mca", "fe", region);
+  j["sigma_int_fe_at_automata"] = to_json(same_points, "mca", "fe", region);
+  j["sensitivity"] = sensitivity;
+  j["interface_gradient"] = {
+      {"common_operator",
+       {{"definition",
+         "|sigma_int(j) - sigma_int(i)| / |x_j - x_i| for neighbouring automata (reference "
+         "distance <= 1.1 d) across particle surfaces (c = 1 | c < 1) in the central region; the "
+         "FE field is sampled at the same automaton centres; MPa/um"},
+        {"pairs", pairs.size()},
+        {"region",
+         {{"x_um", {s.gradient_region.x_min_m * 1e6, s.gradient_region.x_max_m * 1e6}},
+          {"clearance_um", s.gradient_region.clearance_m * 1e6}}},
+        {"mca", pair_gradient_statistics(mca_field, mca_field.value, pairs)},
+        {"fe", pair_gradient_statistics(mca_field, fe_at_automata.value, pairs)}}},
+      {"mca_native", at(mca_summary, "/results/comparison_state/interface_gradient")},
+      {"fe_native", at(fe_summary, "/results/bending/postprocess/interface_gradient")}};
+  j["files"] = {{"fields", "fields.csv"}};
+  return j;
+}
+
+nlohmann::json interface_gradient_ratios(const nlohmann::json& narrow, const nlohmann::json& wide) {
+  // Medians: a few automata at particle corners and under the load carry gradients ten times
+  // the typical one; the median is what the maps of Fig. 8 show.
+  const auto r = [&](const std::string& pointer) {
+    const double v = ratio(at(narrow, pointer), at(wide, pointer));
+    return nlohmann::json{{"narrow", at(narrow, pointer)}, {"wide", at(wide, pointer)},
+                          {"ratio_narrow_to_wide", number(v)}};
+  };
+  return {{"mca_native_across", r("/interface_gradient/mca_native/across_MPa_per_um/median")},
+          {"fe_native_binder_side",
+           r("/interface_gradient/fe_native/binder_side_MPa_per_um/median")},
+          {"common_operator_mca", r("/interface_gradient/common_operator/mca/median")},
+          {"common_operator_fe", r("/interface_gradient/common_operator/fe/median")},
+          {"statistic", "median over the interface pairs/edges of the central region"}};
+}
+
+nlohmann::json compare_rve(const fs::path& mca_dir, const fs::path& fe_dir,
+                           const RveComparisonSettings& s) {
+  const nlohmann::json mca = read_json(mca_dir / "summary.json");
+  const nlohmann::json fe = read_json(fe_dir / "summary.json");
+  const Table series = Table::read_csv(mca_dir / "series.csv");
+  const LinearFit mca_slope = hardening_slope(series.column("axial_strain"),
+                                              series.column("stress_grips_MPa"),
+                                              s.slope_fit_from_strain);
+  const auto mca_E = at(mca, "/results/apparent_modulus_GPa");
+  const auto fe_E = at(fe, "/results/rve/main/effective_stiffness/uniaxial_modulus_GPa");
+  const auto fe_H = at(fe, "/results/rve/main/uniaxial/hardening_slope_GPa");
+  const double mca_H = mca_slope.points >= 2 ? mca_slope.slope * 1e-3 : NAN;  // MPa → GPa
+  const double dE = ratio(mca_E, fe_E) - 1.0;
+  const double dH = fe_H.is_number() ? mca_H / fe_H.get<double>() - 1.0 : NAN;
+  return {{"youngs_modulus_GPa",
+           {{"mca", mca_E},
+            {"fe", fe_E},
+            {"relative_difference", number(dE)},
+            {"mca_rule", "least-squares slope of grip stress vs gauge strain over 1e-4 <= |e| <= "
+                         "5e-4 (cermet-mca uniaxial)"},
+            {"fe_rule", "1 / S_11 of the periodic effective stiffness (plane model of the scene)"}}},
+          {"hardening_slope_GPa",
+           {{"mca", number(mca_H)},
+            {"fe", fe_H},
+            {"relative_difference", number(dH)},
+            {"fit_from_strain", s.slope_fit_from_strain},
+            {"mca_fit", to_json(mca_slope, "MPa")},
+            {"rule", "least-squares slope of axial stress vs axial strain from fit_from_strain to "
+                     "the end of the curve (the FE's rve.slope_fit_start rule, applied to both)"}}},
+          {"mca_effective_height_um", at(mca, "/results/effective_height_um")},
+          {"fe_window", at(fe, "/results/phase_map")}};
+}
+
+nlohmann::json compare_stiffness(const fs::path& mca_dir, const fs::path& fe_dir,
+                                 double angle_min_deg, double angle_max_deg) {
+  const LinearFit mca = bending_stiffness(Table::read_csv(mca_dir / "series.csv"), angle_min_deg,
+                                          angle_max_deg);
+  const LinearFit fe = bending_stiffness(Table::read_csv(fe_dir / "load_curve.csv"),
+                                         angle_min_deg, angle_max_deg);
+  const double r = mca.points >= 2 && fe.points >= 2 && mca.slope != 0 ? fe.slope / mca.slope : NAN;
+  return {{"rule", "least-squares slope (with intercept) of mandrel force per unit thickness vs "
+                   "mandrel deflection over the bending-angle window, rows before the first "
+                   "broken bond; N/m per um"},
+          {"angle_window_deg", {angle_min_deg, angle_max_deg}},
+          {"mca", to_json(mca, "N_per_m_per_um")},
+          {"fe_homogeneous", to_json(fe, "N_per_m_per_um")},
+          {"ratio_fe_to_mca", number(r)}};
+}
+
+}  // namespace cermet::compare

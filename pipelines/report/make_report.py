@@ -1,0 +1,408 @@
+#!/usr/bin/python3
+"""cermet-pipeline's report: report.html (and figures/*.png) from report.json.
+
+    /usr/bin/python3 make_report.py OUT/report/report.json OUT/report
+
+report.json (written by the pipeline's report stage) holds every number and the paths of the data
+files behind the pictures. The HTML embeds its pictures (base64 PNG) and uses no external script,
+style sheet or font, so it opens offline and can travel alone. Run with Debian's /usr/bin/python3
+(python3-matplotlib, python3-numpy). Without matplotlib the HTML still comes with every table and
+no plots, and the script exits with 4 (cermet's "no matplotlib" code).
+"""
+import base64
+import html
+import io
+import json
+import os
+import platform
+import sys
+
+NO_MATPLOTLIB = 4
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    HAVE_PLOTS = True
+except ImportError:  # tables only
+    HAVE_PLOTS = False
+
+
+def esc(x):
+    return html.escape(str(x))
+
+
+def fmt(v, digits=4):
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, float)):
+        if isinstance(v, int):
+            return str(v)
+        return f"{v:.{digits}g}"
+    return esc(v)
+
+
+def get(d, *path, default=None):
+    for p in path:
+        if not isinstance(d, dict) or p not in d:
+            return default
+        d = d[p]
+    return d
+
+
+def read_csv(path):
+    """Numeric CSV with a header line; '#' lines skipped. Returns {column: array}."""
+    with open(path) as f:
+        lines = [l for l in f if l.strip() and not l.startswith("#")]
+    names = [n.strip() for n in lines[0].split(",")]
+    rows = []
+    for l in lines[1:]:
+        cells = l.rstrip("\n").split(",")
+        rows.append([float(c) if c.strip() else float("nan") for c in cells])
+    data = np.array(rows, dtype=float) if rows else np.zeros((0, len(names)))
+    return {n: data[:, k] for k, n in enumerate(names)}
+
+
+class Figures:
+    """Saves every figure as figures/<name>.png and hands back an <img> with it embedded."""
+
+    def __init__(self, out_dir):
+        self.dir = os.path.join(out_dir, "figures")
+        os.makedirs(self.dir, exist_ok=True)
+        self.made = []
+
+    @staticmethod
+    def embed_file(path, alt, width=None):
+        with open(path, "rb") as f:
+            data = base64.b64encode(f.read()).decode("ascii")
+        style = f' style="max-width:{width}"' if width else ""
+        return f'<img alt="{esc(alt)}" src="data:image/png;base64,{data}"{style}>'
+
+    def save(self, fig, name, alt):
+        path = os.path.join(self.dir, name + ".png")
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        self.made.append(path)
+        return self.embed_file(path, alt)
+
+
+def stress_maps(figs, kind, fields_csv, l_um):
+    d = read_csv(fields_csv)
+    nx = int(d["i"].max()) + 1
+    ny = int(d["j"].max()) + 1
+    shape = (ny, nx)
+    x = d["x_um"].reshape(shape)
+    y = d["y_um"].reshape(shape)
+    mca = d["mca_MPa"].reshape(shape)
+    fe = d["fe_MPa"].reshape(shape)
+    diff = d["difference_MPa"].reshape(shape)
+    masked = d["compared"].reshape(shape) == 0
+    extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
+    vmax = float(np.nanmax([np.nanmax(mca), np.nanmax(fe)]))
+    vmin = float(min(0.0, np.nanmin(diff)))
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7.2), constrained_layout=True)
+    for ax, field, title in zip(axes, [mca, fe, diff], ["MCA", "FE", "MCA − FE"]):
+        im = ax.imshow(field, origin="lower", extent=extent, vmin=vmin, vmax=vmax, cmap="viridis", aspect="equal")
+        ax.contour(x, y, masked.astype(float), levels=[0.5], colors="white", linewidths=0.8)
+        ax.set_title(f"{title}: σ_int smoothed at ℓ = {l_um:g} μm ({kind} interfaces)", fontsize=10)
+        ax.set_ylabel("y (μm)")
+    axes[-1].set_xlabel("x (μm)")
+    fig.colorbar(im, ax=axes, label="σ_int (MPa), one scale for all three", shrink=0.9)
+    one_scale = figs.save(fig, f"sigma_int_{kind}", f"sigma_int maps, {kind}")
+
+    lim = float(np.nanmax(np.abs(np.where(masked, np.nan, diff)))) if np.any(~masked) else 1.0
+    fig, ax = plt.subplots(figsize=(10, 2.6), constrained_layout=True)
+    im = ax.imshow(np.where(masked, np.nan, diff), origin="lower", extent=extent, vmin=-lim, vmax=lim, cmap="RdBu_r", aspect="equal")
+    ax.contour(x, y, masked.astype(float), levels=[0.5], colors="k", linewidths=0.6)
+    ax.set_title(f"MCA − FE inside the compared region only, own scale ({kind})", fontsize=10)
+    ax.set_xlabel("x (μm)")
+    ax.set_ylabel("y (μm)")
+    fig.colorbar(im, ax=ax, label="MPa")
+    zoom = figs.save(fig, f"sigma_int_difference_{kind}", f"difference map, {kind}")
+    return one_scale, zoom
+
+
+def load_curves(figs, files):
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.8), constrained_layout=True)
+    for kind, f in files.items():
+        if not isinstance(f, dict):
+            continue
+        if f.get("mca_series_csv"):
+            s = read_csv(f["mca_series_csv"])
+            ax[0].plot(s["bending_angle_deg"], s["normalized_stress"], label=f"MCA {kind}")
+        if f.get("fe_load_curve_csv"):
+            c = read_csv(f["fe_load_curve_csv"])
+            ax[0].plot(c["bending_angle_deg"], c["normalized_stress"], "o--", label=f"FE {kind}")
+        if f.get("mca_stiffness_series_csv"):
+            s = read_csv(f["mca_stiffness_series_csv"])
+            ax[1].plot(s["deflection_um"], s["force_N_per_m"], label=f"MCA elastic {kind}")
+        if f.get("fe_beam_load_curve_csv"):
+            c = read_csv(f["fe_beam_load_curve_csv"])
+            ax[1].plot(c["deflection_um"], c["force_N_per_m"], "o--", label=f"FE homogeneous beam ({kind} RVE)")
+    ax[0].set_xlabel("bending angle α (°)")
+    ax[0].set_ylabel("σ_f / σ_t(NiCr)")
+    ax[0].set_title("pre-fracture load curves", fontsize=10)
+    ax[1].set_xlabel("mandrel deflection (μm)")
+    ax[1].set_ylabel("force per thickness (N/m)")
+    ax[1].set_title("initial bending stiffness (multiscale loop)", fontsize=10)
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    return figs.save(fig, "load_curves", "load curves")
+
+
+def rve_curves(figs, files):
+    fig, ax = plt.subplots(figsize=(6, 3.8), constrained_layout=True)
+    any_curve = False
+    for kind, f in files.items():
+        if not isinstance(f, dict):
+            continue
+        if f.get("mca_rve_series_csv"):
+            s = read_csv(f["mca_rve_series_csv"])
+            ax.plot(s["axial_strain"], s["stress_grips_MPa"], label=f"MCA uniaxial, {kind} window")
+            any_curve = True
+        if f.get("fe_rve_curve_csv"):
+            c = read_csv(f["fe_rve_curve_csv"])
+            ax.plot(c["strain_xx"], c["stress_xx_MPa"], "o--", label=f"FE periodic RVE, {kind} window")
+            any_curve = True
+    if not any_curve:
+        plt.close(fig)
+        return ""
+    ax.set_xlabel("axial strain")
+    ax.set_ylabel("axial stress (MPa)")
+    ax.set_title("RVE: effective stress-strain curves", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return figs.save(fig, "rve_curves", "RVE curves")
+
+
+def mixing_plot(figs, path):
+    m = read_csv(path)
+    fig, ax = plt.subplots(figsize=(6, 3.4), constrained_layout=True)
+    ax.plot(m["tic_fraction"], m["E_GPa"], label="E (GPa)")
+    ax.plot(m["tic_fraction"], m["yield_stress_MPa"] / 10, label="σ_y / 10 (MPa)")
+    ax.plot(m["tic_fraction"], m["tensile_strength_MPa"] / 10, label="σ_t / 10 (MPa)")
+    ax.set_xlabel("local TiC fraction c")
+    ax.set_title("graded-zone properties (linear mixture)", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return figs.save(fig, "mixing", "mixing law")
+
+
+def table(headers, rows, cls=""):
+    out = [f'<table class="{cls}"><tr>' + "".join(f"<th>{esc(h)}</th>" for h in headers) + "</tr>"]
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def checks_table(checks):
+    rows = []
+    for c in checks:
+        ok = c.get("passed")
+        badge = '<span class="pass">within</span>' if ok else '<span class="fail">outside</span>'
+        rows.append([esc(c["name"]), fmt(c.get("value")), esc(c.get("relation", "")), fmt(c.get("tolerance")), badge, esc(c.get("why", ""))])
+    return table(["metric", "value", "", "tolerance", "", "why this tolerance"], rows, "checks")
+
+
+def bending_tables(comparison):
+    out = []
+    bending = comparison.get("bending", {})
+    for kind, b in bending.items():
+        s = b.get("sigma_int", {})
+        p = b.get("sigma_int_fe_at_automata", {})
+        rows = [
+            ["relative L2 ‖MCA − FE‖ / ‖FE‖", fmt(s.get("relative_l2")), fmt(p.get("relative_l2"))],
+            ["Pearson correlation", fmt(s.get("pearson")), fmt(p.get("pearson"))],
+            ["mean σ_int MCA / FE (MPa)", f'{fmt(s.get("mean_mca_MPa"))} / {fmt(s.get("mean_fe_MPa"))}', f'{fmt(p.get("mean_mca_MPa"))} / {fmt(p.get("mean_fe_MPa"))}'],
+            ["max σ_int MCA / FE (MPa)", f'{fmt(s.get("max_mca_MPa"))} / {fmt(s.get("max_fe_MPa"))}', f'{fmt(p.get("max_mca_MPa"))} / {fmt(p.get("max_fe_MPa"))}'],
+            ["rms / max |difference| (MPa)", f'{fmt(s.get("rms_difference_MPa"))} / {fmt(s.get("max_abs_difference_MPa"))}', f'{fmt(p.get("rms_difference_MPa"))} / {fmt(p.get("max_abs_difference_MPa"))}'],
+            ["compared grid points", fmt(s.get("points")), fmt(p.get("points"))],
+        ]
+        ang = b.get("angles_deg", {})
+        sm = b.get("smoothing", {})
+        out.append(f"<h3>{esc(kind)} interfaces — α = {fmt(ang.get('mca'))}° (MCA), {fmt(ang.get('fe'))}° (FE); ℓ = {fmt(sm.get('length_um'))} μm = {fmt(sm.get('length_d'))} d</h3>")
+        out.append(table(["metric", "FE on its grid (checked)", "FE at the automaton centres (diagnostic)"], rows))
+        sens = b.get("sensitivity", [])
+        if sens:
+            out.append("<p>Smoothing sensitivity (not checked):</p>")
+            out.append(table(["ℓ (μm)", "ℓ / d", "relative L2", "Pearson"], [[fmt(x["smoothing_length_um"]), fmt(x["smoothing_length_d"]), fmt(x["relative_l2"]), fmt(x["pearson"])] for x in sens]))
+        big = s.get("largest_differences", [])
+        if big:
+            out.append("<p>Largest differences (distinct places, at least 4ℓ apart):</p>")
+            out.append(table(["x (μm)", "y (μm)", "MCA (MPa)", "FE (MPa)", "MCA − FE", "nearest cylinder", "distance (μm)"], [[fmt(e["x_um"]), fmt(e["y_um"]), fmt(e["mca_MPa"]), fmt(e["fe_MPa"]), fmt(e["difference_MPa"]), esc(e["nearest_cylinder"]), fmt(e["distance_to_cylinder_um"])] for e in big]))
+    return "\n".join(out)
+
+
+def gradient_table(comparison):
+    r = comparison.get("interface_gradient_ratio")
+    bending = comparison.get("bending", {})
+    rows = []
+    labels = {
+        "mca_native_across": "MCA metric: |Δσ_int| across the surface between linked automata",
+        "fe_native_binder_side": "FE metric: |∂σ_int/∂n| on the binder side of particle pixel edges",
+        "common_operator_mca": "common operator on the MCA field (automaton pairs)",
+        "common_operator_fe": "common operator on the FE field at the same automaton centres",
+    }
+    if r:
+        for key, label in labels.items():
+            v = r.get(key, {})
+            rows.append([esc(label), fmt(v.get("narrow")), fmt(v.get("wide")), fmt(v.get("ratio_narrow_to_wide"))])
+        return table(["interface gradient, median (MPa/μm)", "narrow", "wide", "narrow / wide"], rows)
+    for kind, b in bending.items():
+        g = b.get("interface_gradient", {})
+        rows.append([esc(kind), fmt(get(g, "mca_native", "across_MPa_per_um", "median")), fmt(get(g, "fe_native", "binder_side_MPa_per_um", "median")), fmt(get(g, "common_operator", "mca", "median")), fmt(get(g, "common_operator", "fe", "median"))])
+    return table(["interfaces", "MCA metric", "FE metric", "common op. MCA", "common op. FE"], rows)
+
+
+def rve_table(comparison):
+    rve = comparison.get("rve")
+    if not rve:
+        return ""
+    rows = []
+    for kind, v in rve.items():
+        if kind.startswith("hardening_slope_ratio"):
+            continue
+        e = v.get("youngs_modulus_GPa", {})
+        h = v.get("hardening_slope_GPa", {})
+        rows.append([esc(kind), fmt(e.get("mca")), fmt(e.get("fe")), fmt(e.get("relative_difference")), fmt(h.get("mca")), fmt(h.get("fe")), fmt(h.get("relative_difference"))])
+    out = table(["window", "E MCA (GPa)", "E FE (GPa)", "MCA/FE − 1", "hardening MCA (GPa)", "hardening FE (GPa)", "MCA/FE − 1"], rows)
+    ratio = rve.get("hardening_slope_ratio_wide_to_narrow")
+    if ratio:
+        out += f"<p>Hardening slope wide / narrow: MCA {fmt(ratio.get('mca'))}, FE {fmt(ratio.get('fe'))} (paper: +30–40 %; reported, not checked).</p>"
+    return out
+
+
+def multiscale_table(comparison):
+    ms = comparison.get("multiscale")
+    if not ms:
+        return ""
+    rows = []
+    for kind, v in ms.items():
+        rows.append([esc(kind), fmt(get(v, "mca", "slope_N_per_m_per_um")), fmt(get(v, "fe_homogeneous", "slope_N_per_m_per_um")), fmt(v.get("ratio_fe_to_mca")), fmt(get(v, "effective_medium", "E_GPa")), fmt(get(v, "effective_medium", "poisson_ratio")), fmt(get(v, "beam", "height_um")), esc(get(v, "beam", "height_rule", default=""))])
+    return table(["RVE", "MCA stiffness (N/m per μm)", "FE beam (N/m per μm)", "FE / MCA", "E_eff (GPa)", "ν_eff", "beam height (μm)", "height rule"], rows)
+
+
+def runs_table(runs):
+    rows = []
+    for stage, rs in runs.items():
+        for name, d in (rs or {}).items():
+            if not d:
+                continue
+            size = d.get("automata") or d.get("dofs")
+            size_txt = f'{size} {"automata" if d.get("automata") else "DoFs"}' if size else "–"
+            rows.append([esc(stage), esc(name), esc(d.get("program", "")), fmt(d.get("wall_time_s")), size_txt, fmt(d.get("steps") or d.get("newton_iterations")), esc(d.get("version", ""))])
+    return table(["stage", "run", "program", "wall time (s)", "size", "steps / Newton its.", "version"], rows)
+
+
+def main():
+    if len(sys.argv) != 3:
+        print("usage: make_report.py REPORT_JSON OUT_DIR", file=sys.stderr)
+        return 2
+    with open(sys.argv[1]) as f:
+        rep = json.load(f)
+    out_dir = sys.argv[2]
+    figs = Figures(out_dir) if HAVE_PLOTS else None
+    comparison = rep.get("comparison") or {}
+    files = rep.get("files", {})
+    kinds = {k: v for k, v in files.items() if k in ("narrow", "wide")}
+    body = []
+    body.append(f"<h1>{esc(rep.get('title', 'cermet report'))}</h1>")
+    body.append(f"<p class='meta'>cermet {esc(rep.get('version'))} · generated {esc(rep.get('generated_utc'))} · scene {esc(rep.get('scene_file'))} · outputs {esc(rep.get('out_dir'))}</p>")
+    if not HAVE_PLOTS:
+        body.append("<p class='fail'>matplotlib is not available to this Python: tables only (apt install python3-matplotlib).</p>")
+
+    checks = rep.get("checks", [])
+    body.append("<h2>Checks</h2>")
+    if checks:
+        n_ok = sum(1 for c in checks if c.get("passed"))
+        body.append(f"<p>{n_ok} of {len(checks)} metrics within their tolerance. A metric outside is reported as it is; the tolerances are issue 6's, not tuned.</p>")
+        body.append(checks_table(checks))
+    else:
+        body.append("<p>No comparison in this run.</p>")
+
+    body.append("<h2>Structures</h2>")
+    pics = []
+    for kind, f in kinds.items():
+        for key, label in (("phase_map_png", "specimen"), ("rve_map_png", "RVE window")):
+            if f.get(key) and os.path.exists(f[key]):
+                pics.append(f"<figure>{Figures.embed_file(f[key], label)}<figcaption>{esc(kind)} interfaces, {label}</figcaption></figure>")
+    body.append("<div class='row'>" + "".join(pics) + "</div>")
+    for kind, s in (rep.get("structure") or {}).items():
+        st = s.get("structure") if isinstance(s, dict) else None
+        if st:
+            body.append(f"<p>{esc(kind)}: TiC fraction {fmt(get(st, 'tic_fraction', 'achieved'))}, {fmt(get(st, 'particles', 'count'))} particles.</p>")
+    if figs and files.get("mixing_csv"):
+        body.append(mixing_plot(figs, files["mixing_csv"]))
+
+    body.append("<h2>Stress intensity at the pre-fracture angle (Fig. 8)</h2>")
+    any_b = next(iter(comparison.get("bending", {}).values()), {})
+    sm = any_b.get("smoothing", {})
+    reg = any_b.get("region", {})
+    body.append(f"<p>Both fields are smoothed with one Gaussian kernel (standard deviation ℓ = {fmt(sm.get('length_um'))} μm = {fmt(sm.get('length_d'))} d, normalised weights) onto one grid of {fmt(get(sm, 'grid', 'spacing_um'))} μm; the MCA value is an automaton average, the FE value a point value. Compared: inside the specimen, at least {fmt(reg.get('clearance_um'))} μm from every support and mandrel surface (white/black contour).</p>")
+    for kind, f in kinds.items():
+        if figs and f.get("fields_csv"):
+            one, zoom = stress_maps(figs, kind, f["fields_csv"], sm.get("length_um", 0))
+            body.append(one)
+            body.append(zoom)
+    mca_pics = [f"<figure>{Figures.embed_file(f['mca_stress_png'], 'MCA stress map')}<figcaption>cermet-mca's own map, {esc(k)} interfaces</figcaption></figure>" for k, f in kinds.items() if f.get("mca_stress_png")]
+    if mca_pics:
+        body.append("<div class='row'>" + "".join(mca_pics) + "</div>")
+    body.append(bending_tables(comparison))
+    body.append("<h3>Interface gradients, narrow vs wide</h3>")
+    body.append(gradient_table(comparison))
+
+    body.append("<h2>Load curves</h2>")
+    if figs:
+        body.append(load_curves(figs, kinds))
+    body.append("<h2>RVE and the multiscale loop</h2>")
+    if figs:
+        body.append(rve_curves(figs, kinds))
+    body.append(rve_table(comparison))
+    body.append(multiscale_table(comparison))
+
+    sweep = files.get("sweep")
+    if sweep:
+        body.append("<h2>Interface study (Fig. 6)</h2>")
+        body.append(f"<p>From the sweep in {esc(sweep.get('dir'))} (sweep.csv).</p>")
+        for key in ("fig6a_png", "fig6b_png"):
+            if sweep.get(key):
+                body.append(Figures.embed_file(sweep[key], key))
+
+    body.append("<h2>Runs</h2>")
+    body.append(runs_table(rep.get("runs", {})))
+    body.append("<h2>Stages</h2>")
+    body.append(table(["stage", "inputs hash", "reused", "wall time (s)", "version"], [[esc(s), esc(v.get("hash")), fmt(v.get("reused")), fmt(v.get("wall_time_s")), esc(v.get("version"))] for s, v in rep.get("stages", {}).items()]))
+    body.append("<h2>Inputs</h2><p>The resolved scene (every key, defaults included):</p>")
+    body.append(f"<pre>{esc(rep.get('scene_resolved_ini', ''))}</pre>")
+    versions = {"cermet": rep.get("version"), "python": platform.python_version()}
+    if HAVE_PLOTS:
+        versions.update({"numpy": np.__version__, "matplotlib": matplotlib.__version__})
+    body.append("<h2>Versions</h2>" + table(["component", "version"], [[esc(k), esc(v)] for k, v in versions.items()]))
+
+    style = """
+body { font-family: sans-serif; max-width: 1150px; margin: 1em auto; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
+th { background: #f0f0f0; }
+.pass { color: #176317; font-weight: bold; } .fail { color: #a31515; font-weight: bold; }
+.meta { color: #666; font-size: 0.85em; } pre { background: #f7f7f7; padding: 0.6em; font-size: 0.8em; overflow-x: auto; }
+.row { display: flex; flex-wrap: wrap; gap: 1em; } figure { margin: 0; } figure img { max-width: 540px; }
+img { max-width: 100%; } figcaption { font-size: 0.85em; color: #555; }
+"""
+    page = f"<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>{esc(rep.get('title', 'cermet report'))}</title><style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+    tmp = os.path.join(out_dir, "report.html.tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(page)
+    os.replace(tmp, os.path.join(out_dir, "report.html"))
+    return 0 if HAVE_PLOTS else NO_MATPLOTLIB
+
+
+if __name__ == "__main__":
+    sys.exit(main())

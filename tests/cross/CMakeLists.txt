@@ -1,0 +1,51 @@
+# ctest cross-validation (issue 6): the MCA against the FE on the same phase maps, through the
+# pipeline users run: one run of the main job (data/scenes/default.ini) sets up the outputs;
+# each check of its comparison
+# stage is then its own test, so a failure names the check, its value and its tolerance. The
+# default scene is elastic in bending (its header says why), as the issue's tolerances assume.
+if(NOT TARGET cermet-pipeline)
+  return()
+endif()
+
+set(_pipeline $<TARGET_FILE:cermet-pipeline>)
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+set(_scene ${PROJECT_SOURCE_DIR}/data/scenes/default.ini)
+set(_check /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline.py)
+
+add_test(NAME cross_pipeline_elastic
+  COMMAND ${_pipeline} --quiet --scene ${_scene} --out ${_out}
+          --threads 2)
+set_tests_properties(cross_pipeline_elastic PROPERTIES FIXTURES_SETUP cross_outputs PROCESSORS 2
+                     TIMEOUT 1500 LABELS "cross;pipeline")
+
+# name | substring of the comparison checks it asserts (all that match must pass)
+set(_checks
+  "bending_l2_narrow|sigma_int relative L2, MCA vs FE, narrow"
+  "bending_correlation_narrow|sigma_int Pearson correlation, MCA vs FE, narrow"
+  "gradient_ratio_mca|interface gradient narrow / wide, MCA metric"
+  "gradient_ratio_fe|interface gradient narrow / wide, FE metric"
+  "rve_modulus|RVE effective Young's modulus"
+  "multiscale_stiffness|multiscale bending stiffness")
+foreach(entry ${_checks})
+  string(REPLACE "|" ";" entry "${entry}")
+  list(GET entry 0 name)
+  list(GET entry 1 pattern)
+  add_test(NAME cross_${name} COMMAND ${_check} checks ${_out}/summary.json "${pattern}")
+  set_tests_properties(cross_${name} PROPERTIES FIXTURES_REQUIRED cross_outputs LABELS "cross")
+endforeach()
+
+# The report opens offline: every picture embedded, no external script, style sheet or font.
+add_test(NAME cross_report_offline COMMAND ${_check} offline ${_out}/summary.json)
+set_tests_properties(cross_report_offline PROPERTIES FIXTURES_REQUIRED cross_outputs LABELS "cross")
+
+# Reuse: unchanged inputs reuse every stage; a changed comparison key reruns compare and report
+# only (the stages after it), not the simulations before it.
+add_test(NAME cross_pipeline_reuse
+  COMMAND ${CMAKE_COMMAND} -DPIPELINE=${_pipeline} -DSCENE=${_scene} -DOUT=${_out}
+          -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline.py
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/reuse.cmake)
+set_tests_properties(cross_pipeline_reuse PROPERTIES FIXTURES_REQUIRED cross_outputs
+                     LABELS "cross;pipeline" TIMEOUT 600)
+# It rewrites the outputs the checks read: run it after them.
+set_tests_properties(cross_pipeline_reuse PROPERTIES DEPENDS
+  "cross_report_offline;cross_bending_l2_narrow;cross_bending_correlation_narrow;cross_gradient_ratio_mca;cross_gradient_ratio_fe;cross_rve_modulus;cross_multiscale_stiffness")
