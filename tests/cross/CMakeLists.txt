@@ -49,3 +49,15 @@ set_tests_properties(cross_pipeline_reuse PROPERTIES FIXTURES_REQUIRED cross_out
 # It rewrites the outputs the checks read: run it after them.
 set_tests_properties(cross_pipeline_reuse PROPERTIES DEPENDS
   "cross_report_offline;cross_bending_l2_narrow;cross_bending_correlation_narrow;cross_gradient_ratio_mca;cross_gradient_ratio_fe;cross_rve_modulus;cross_multiscale_stiffness")
+
+# Bad input stops before any stage runs: exit 2, one line naming the key, nothing written.
+cermet_add_cli_test(pipeline_unknown_stage EXPECT_EXIT 2
+  COMMAND ${_pipeline} --quiet --scene ${_scene} --set pipeline.stages=mca,fea
+          --out ${CMAKE_CURRENT_BINARY_DIR}/out_bad LABELS pipeline)
+cermet_add_cli_test(pipeline_rve_window_outside EXPECT_EXIT 2
+  COMMAND ${_pipeline} --quiet --scene ${_scene} --set rve.window_um=120,2,20,20
+          --out ${CMAKE_CURRENT_BINARY_DIR}/out_bad LABELS pipeline)
+add_test(NAME pipeline_bad_input_leaves_nothing
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad -P ${PROJECT_SOURCE_DIR}/tests/fe/expect_empty.cmake)
+set_tests_properties(pipeline_bad_input_leaves_nothing PROPERTIES LABELS "pipeline"
+  DEPENDS "pipeline_unknown_stage;pipeline_rve_window_outside")

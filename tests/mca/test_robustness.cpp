@@ -146,6 +146,25 @@ TEST(Effects, FractureOffNeverBreaks_PlasticityOffNoPlasticStrain) {
   EXPECT_EQ(s.energy().plastic, 0.0);
 }
 
+TEST(Effects, FractureOffPlasticityOnHardensPastTheUltimateStrain) {
+  // The end of the response function (ε_u) is a fracture criterion: with fracture off no bond
+  // breaks however far the binder is stretched, while plastic flow goes on.
+  const mx::Material nicr = test_support::nicr();
+  Model m =
+      test_support::block(12e-6, 6e-6, 0.3e-6, test_support::law_of(nicr), PlaneModel::PlaneStress);
+  attach_uniaxial_grips(m, {0.3e-6, 40.0, true});
+  SolverSettings st;
+  st.effects.fracture = false;
+  Solver s(m, st);
+  s.run_steps(16000);  // ~0.5 nominal strain
+  double max_ep = 0;
+  for (std::size_t i = 0; i < m.automata.size(); ++i)
+    max_ep = std::max(max_ep, m.automata.eq_plastic_strain[i]);
+  EXPECT_GT(max_ep, nicr.ultimate_strain);  // the test reaches the regime it is about
+  EXPECT_TRUE(s.breaks().empty());
+  for (std::size_t k = 0; k < m.pairs.size(); ++k) EXPECT_EQ(m.pairs.state[k], 0);
+}
+
 TEST(Threads, SameResultsOnOneAndTwoThreads) {
   // 8 280 automata: above the 4 096-element threshold where the kernels split across threads.
   const Model one = shattered_block(10.0, 1500, 1, 0.1e-6);

@@ -500,10 +500,12 @@ void Solver::step_impl() {
               }
               const double dep = r.plastic_strain_increment;
               a.eq_plastic_strain[i] += dep;
-              // End of the response function: the automaton loses its bonds.
-              if (a.eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
-                  mi.ultimate_strain)
-                a.failed[i] = 1;
+              // End of the response function: the automaton loses its bonds — a fracture
+              // effect: with fracture off it hardens on past ε_u (no bond ever breaks).
+              if constexpr (Flags::fracture)
+                if (a.eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
+                    mi.ultimate_strain)
+                  a.failed[i] = 1;
             }
           }
         }
@@ -643,7 +645,7 @@ void Solver::step_impl() {
     PhaseTimer timer(phase_s_[int(Phase::Fracture)]);
     const std::size_t first_new = breaks_.size();
     for (auto& tb : thread_breaks_) breaks_.insert(breaks_.end(), tb.begin(), tb.end());
-    if constexpr (Flags::plastic) fail_automata_beyond_ultimate_strain();
+    if constexpr (Flags::plastic && Flags::fracture) fail_automata_beyond_ultimate_strain();
     if (breaks_.size() > first_new) apply_breaks(first_new);
   }
 
