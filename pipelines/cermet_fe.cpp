@@ -13,8 +13,8 @@
 // Runs serially or under mpirun (distributed mesh, Trilinos AMG-CG).
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,7 +41,8 @@ const char* kSampleRuns =
   cermet-fe --scene data/scenes/fe_bench.ini --bench --out out/bench   # DoFs and timings
 )";
 
-int body(const cli::CommonOptions& opts, const io::Parameters& params, const po::variables_map& vm) {
+int body(const cli::CommonOptions& opts, const io::Parameters& params,
+         const po::variables_map& vm) {
   const auto start = std::chrono::steady_clock::now();
   fe::ParallelSession::set_threads(static_cast<unsigned>(opts.threads));
   const bool root = fe::ParallelSession::rank() == 0;
@@ -69,13 +70,15 @@ int body(const cli::CommonOptions& opts, const io::Parameters& params, const po:
 
   fe::ParallelSession::barrier();
   if (root) {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     nlohmann::json summary = io::summary_header("cermet-fe", wall, opts.threads);
     summary["mpi_ranks"] = fe::ParallelSession::size();
     summary["inputs"] = params.to_json();
     summary["results"] = results;
     staged->commit(summary);
-    if (!opts.quiet) std::fprintf(stderr, "cermet-fe: done in %.1f s, results in %s\n", wall, opts.out.c_str());
+    if (!opts.quiet)
+      std::fprintf(stderr, "cermet-fe: done in %.1f s, results in %s\n", wall, opts.out.c_str());
   }
   return io::kExitOk;
 }

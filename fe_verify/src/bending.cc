@@ -99,7 +99,8 @@ class BendingProblem : public ElastoplasticProblem {
 
 BendingProblem::BendingProblem(const Settings& s, const mixture::PhaseMap& map,
                                const mixture::MaterialLaw& law, const RunContext& context)
-    : ElastoplasticProblem(s, map, law, PixelWindow{0, 0, map.nx, map.ny}, false, "bending", context),
+    : ElastoplasticProblem(s, map, law, PixelWindow{0, 0, map.nx, map.ny}, false, "bending",
+                           context),
       mid_x_m_(0.5 * map.width_m()),
       face_quadrature_(s.degree + 2),
       face_values_(mapping_, fe_, face_quadrature_,
@@ -127,8 +128,9 @@ void BendingProblem::set_load(double load) {
 }
 
 template <class F>
-void BendingProblem::for_each_contact_point(const typename DoFHandler<2>::active_cell_iterator& cell,
-                                            const dealii::Vector<double>& local_u, F&& f) {
+void BendingProblem::for_each_contact_point(
+    const typename DoFHandler<2>::active_cell_iterator& cell, const dealii::Vector<double>& local_u,
+    F&& f) {
   for (const unsigned face : cell->face_indices()) {
     if (!cell->face(face)->at_boundary()) continue;
     const auto id = cell->face(face)->boundary_id();
@@ -165,11 +167,12 @@ void BendingProblem::before_assembly() {
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned() || !cell->at_boundary()) continue;
     cell->get_dof_values(solution_, local_u);
-    for_each_contact_point(cell, local_u,
-                           [&](Cylinder& c, unsigned, const Point<2>&, double g, const Tensor<1, 2>&, double) {
-                             if (g < 0) c.active_points += 1;
-                             c.min_gap_m = std::min(c.min_gap_m, g);
-                           });
+    for_each_contact_point(
+        cell, local_u,
+        [&](Cylinder& c, unsigned, const Point<2>&, double g, const Tensor<1, 2>&, double) {
+          if (g < 0) c.active_points += 1;
+          c.min_gap_m = std::min(c.min_gap_m, g);
+        });
   }
   for (auto& c : cylinders_) {
     c.active_points = Utilities::MPI::sum(c.active_points, mpi_communicator_);
@@ -187,65 +190,69 @@ void BendingProblem::before_assembly() {
   penalty_Pa_per_m_ = settings_.contact_penalty * law_.binder.youngs_modulus_Pa / cell_size_m_;
 }
 
-void BendingProblem::assemble_boundary_terms(const typename DoFHandler<2>::active_cell_iterator& cell,
-                                             const dealii::Vector<double>& local_u,
-                                             FullMatrix<double>& matrix,
-                                             dealii::Vector<double>& rhs,
-                                             dealii::Vector<double>& scale) {
+void BendingProblem::assemble_boundary_terms(
+    const typename DoFHandler<2>::active_cell_iterator& cell, const dealii::Vector<double>& local_u,
+    FullMatrix<double>& matrix, dealii::Vector<double>& rhs, dealii::Vector<double>& scale) {
   if (!cell->at_boundary()) return;
   const double k = penalty_Pa_per_m_;
   const unsigned n = fe_.n_dofs_per_cell();
-  for_each_contact_point(cell, local_u, [&](Cylinder& c, unsigned q, const Point<2>& y, double g,
-                                            const Tensor<1, 2>& normal, double d) {
-    // In a regularised iterate the band points act as contacts at their current gap (force may
-    // pull), so that one Newton step closes the gap; such an iterate is never accepted.
-    const bool active = g < 0 || (c.regularise && g < c.band_m);
-    if (!active) return;
-    const double w = face_values_.JxW(q);
-    // Consistent linearisation of t = −k g n: dt = −k [n⊗n + (g/d)(I − n⊗n)] du.
-    Tensor<2, 2> stiffness = k * outer_product(normal, normal);
-    {
-      stiffness += k * (g / d) * (unit_symmetric_tensor<2>() - outer_product(normal, normal));
-      const Tensor<1, 2> traction = -k * g * normal;
-      c.force_on_specimen_N_per_m += traction * w;
-      c.contact_x_min_m = std::min(c.contact_x_min_m, y[0]);
-      c.contact_x_max_m = std::max(c.contact_x_max_m, y[0]);
-      for (unsigned i = 0; i < n; ++i) {
-        const unsigned ci = fe_.system_to_component_index(i).first;
-        const double f = face_values_.shape_value(i, q) * traction[ci] * w;
-        rhs(i) += f;
-        scale(i) += std::abs(f);
-      }
-    }
-    for (unsigned i = 0; i < n; ++i) {
-      const unsigned ci = fe_.system_to_component_index(i).first;
-      const double phi_i = face_values_.shape_value(i, q);
-      if (phi_i == 0) continue;
-      for (unsigned j = 0; j < n; ++j) {
-        const unsigned cj = fe_.system_to_component_index(j).first;
-        matrix(i, j) += phi_i * stiffness[ci][cj] * face_values_.shape_value(j, q) * w;
-      }
-    }
-  });
+  for_each_contact_point(
+      cell, local_u,
+      [&](Cylinder& c, unsigned q, const Point<2>& y, double g, const Tensor<1, 2>& normal,
+          double d) {
+        // In a regularised iterate the band points act as contacts at their current gap (force may
+        // pull), so that one Newton step closes the gap; such an iterate is never accepted.
+        const bool active = g < 0 || (c.regularise && g < c.band_m);
+        if (!active) return;
+        const double w = face_values_.JxW(q);
+        // Consistent linearisation of t = −k g n: dt = −k [n⊗n + (g/d)(I − n⊗n)] du.
+        Tensor<2, 2> stiffness = k * outer_product(normal, normal);
+        {
+          stiffness += k * (g / d) * (unit_symmetric_tensor<2>() - outer_product(normal, normal));
+          const Tensor<1, 2> traction = -k * g * normal;
+          c.force_on_specimen_N_per_m += traction * w;
+          c.contact_x_min_m = std::min(c.contact_x_min_m, y[0]);
+          c.contact_x_max_m = std::max(c.contact_x_max_m, y[0]);
+          for (unsigned i = 0; i < n; ++i) {
+            const unsigned ci = fe_.system_to_component_index(i).first;
+            const double f = face_values_.shape_value(i, q) * traction[ci] * w;
+            rhs(i) += f;
+            scale(i) += std::abs(f);
+          }
+        }
+        for (unsigned i = 0; i < n; ++i) {
+          const unsigned ci = fe_.system_to_component_index(i).first;
+          const double phi_i = face_values_.shape_value(i, q);
+          if (phi_i == 0) continue;
+          for (unsigned j = 0; j < n; ++j) {
+            const unsigned cj = fe_.system_to_component_index(j).first;
+            matrix(i, j) += phi_i * stiffness[ci][cj] * face_values_.shape_value(j, q) * w;
+          }
+        }
+      });
 }
 
 void BendingProblem::after_assembly() {
   for (auto& c : cylinders_) {
     for (int d = 0; d < 2; ++d)
-      c.force_on_specimen_N_per_m[d] = Utilities::MPI::sum(c.force_on_specimen_N_per_m[d], mpi_communicator_);
+      c.force_on_specimen_N_per_m[d] =
+          Utilities::MPI::sum(c.force_on_specimen_N_per_m[d], mpi_communicator_);
     c.contact_x_min_m = Utilities::MPI::min(c.contact_x_min_m, mpi_communicator_);
     c.contact_x_max_m = Utilities::MPI::max(c.contact_x_max_m, mpi_communicator_);
     if (std::getenv("CERMET_FE_DEBUG") && is_root())
-      std::fprintf(stderr, "    %s: active %g, min gap %.3e um, regularise %d, F = (%.4e, %.4e), x = [%.3f, %.3f]\n",
-                   c.name.c_str(), c.active_points, c.min_gap_m * 1e6, int(c.regularise),
-                   c.force_on_specimen_N_per_m[0], c.force_on_specimen_N_per_m[1],
-                   c.contact_x_min_m * 1e6, c.contact_x_max_m * 1e6);
+      std::fprintf(
+          stderr,
+          "    %s: active %g, min gap %.3e um, regularise %d, F = (%.4e, %.4e), x = [%.3f, %.3f]\n",
+          c.name.c_str(), c.active_points, c.min_gap_m * 1e6, int(c.regularise),
+          c.force_on_specimen_N_per_m[0], c.force_on_specimen_N_per_m[1], c.contact_x_min_m * 1e6,
+          c.contact_x_max_m * 1e6);
   }
 }
 
 std::string BendingProblem::describe_state(double) const {
   std::ostringstream os;
-  os << std::setprecision(4) << "alpha = " << settings_.fixture.bending_angle_rad(deflection_m_) * 180 / M_PI
+  os << std::setprecision(4)
+     << "alpha = " << settings_.fixture.bending_angle_rad(deflection_m_) * 180 / M_PI
      << " deg, F = " << mandrel_force() << " N/m, plastic area " << 100.0 * plastic_area_fraction()
      << " %";
   return os.str();
@@ -256,7 +263,7 @@ std::string BendingProblem::describe_state(double) const {
 // κ = 5/6, and the bottom-fibre stress at quarter span against 3FL/(4bh²) (fe-notes).
 nlohmann::json BendingProblem::beam_theory_check(const StressField& field, double F) const {
   const double L = settings_.fixture.span_m, h = map_.height_m(), xm = mid_x_m_;
-  const std::vector<Point2> points = {{xm, 0.5 * h},          {xm - 0.5 * L, 0.5 * h},
+  const std::vector<Point2> points = {{xm, 0.5 * h},           {xm - 0.5 * L, 0.5 * h},
                                       {xm + 0.5 * L, 0.5 * h}, {xm - 0.25 * L, 0.0},
                                       {xm + 0.25 * L, 0.0},    {xm, 0.0}};
   const auto s = field.sample(is_root() ? points : std::vector<Point2>{});
@@ -293,14 +300,15 @@ nlohmann::json BendingProblem::run(const std::filesystem::path& dir) {
   setup();
   StressField field(*this);
   std::vector<double> targets;
-  for (int k = 1; k <= settings_.load_steps; ++k) targets.push_back(double(k) / settings_.load_steps);
+  for (int k = 1; k <= settings_.load_steps; ++k)
+    targets.push_back(double(k) / settings_.load_steps);
   curve_.push_back({0, 0, 0, 0, 0, 0});
   unsigned written = 0;
   follow_load_path(targets, [&](double, int target) {
-    curve_.push_back({deflection_m_, settings_.fixture.bending_angle_rad(deflection_m_) * 180 / M_PI,
-                      mandrel_force(), support_reaction(),
-                      static_cast<int>(newton_records_.back().residuals.size()) - 1,
-                      plastic_area_fraction()});
+    curve_.push_back(
+        {deflection_m_, settings_.fixture.bending_angle_rad(deflection_m_) * 180 / M_PI,
+         mandrel_force(), support_reaction(),
+         static_cast<int>(newton_records_.back().residuals.size()) - 1, plastic_area_fraction()});
     const bool last = target == static_cast<int>(targets.size()) - 1;
     if (!dir.empty() && settings_.output_fields && target >= 0 &&
         (last || (settings_.output_every > 0 && (target + 1) % settings_.output_every == 0))) {
@@ -332,8 +340,9 @@ nlohmann::json BendingProblem::run(const std::filesystem::path& dir) {
                         {"centre_um", {c.centre[0] * 1e6, c.centre[1] * 1e6}},
                         {"force_on_specimen_N_per_m",
                          {c.force_on_specimen_N_per_m[0], c.force_on_specimen_N_per_m[1]}},
-                        {"contact_width_um",
-                         c.contact_x_max_m >= c.contact_x_min_m ? (c.contact_x_max_m - c.contact_x_min_m) * 1e6 : 0.0},
+                        {"contact_width_um", c.contact_x_max_m >= c.contact_x_min_m
+                                                 ? (c.contact_x_max_m - c.contact_x_min_m) * 1e6
+                                                 : 0.0},
                         {"max_penetration_um", std::max(0.0, -c.min_gap_m) * 1e6}});
   j["contacts"] = contacts;
   j["contact_penalty_Pa_per_m"] = penalty_Pa_per_m_;

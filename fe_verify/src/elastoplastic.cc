@@ -102,12 +102,12 @@ void ElastoplasticProblem::make_grid() {
   if (r < 0) {
     const int block = 1 << (-r);
     if (window_.nx % block != 0 || window_.ny % block != 0)
-      throw io::InputError(io::input_message(
-          settings_.origin, "fe.refinement",
-          "a cell of " + std::to_string(block) + "x" + std::to_string(block) +
-              " pixels does not tile the " + std::to_string(window_.nx) + "x" +
-              std::to_string(window_.ny) + "-pixel mesh window",
-          "a refinement whose block divides the window"));
+      throw io::InputError(
+          io::input_message(settings_.origin, "fe.refinement",
+                            "a cell of " + std::to_string(block) + "x" + std::to_string(block) +
+                                " pixels does not tile the " + std::to_string(window_.nx) + "x" +
+                                std::to_string(window_.ny) + "-pixel mesh window",
+                            "a refinement whose block divides the window"));
     cells_x_ = window_.nx / block;
     cells_y_ = window_.ny / block;
   } else {
@@ -210,13 +210,15 @@ void ElastoplasticProblem::setup() {
   setup_quadrature_point_data();
   timings_.setup_s += timer.wall_time();
   if (!context_.quiet && is_root())
-    std::fprintf(stderr, "cermet-fe: %s: %u cells of %.4g um (%d x %d), Q%d, %s, %s, %lu DoFs on %u rank(s), %s\n",
-                 label_.c_str(), triangulation_.n_global_active_cells(), cell_size_m_ * 1e6,
-                 cells_x_, cells_y_, settings_.degree, scene::to_string(settings_.specimen.plane),
-                 settings_.bbar ? "B-bar" : "standard dilatation",
-                 static_cast<unsigned long>(dof_handler_.n_dofs()),
-                 Utilities::MPI::n_mpi_processes(mpi_communicator_),
-                 use_direct_ ? "direct solver" : "AMG-CG");
+    std::fprintf(
+        stderr,
+        "cermet-fe: %s: %u cells of %.4g um (%d x %d), Q%d, %s, %s, %lu DoFs on %u rank(s), %s\n",
+        label_.c_str(), triangulation_.n_global_active_cells(), cell_size_m_ * 1e6, cells_x_,
+        cells_y_, settings_.degree, scene::to_string(settings_.specimen.plane),
+        settings_.bbar ? "B-bar" : "standard dilatation",
+        static_cast<unsigned long>(dof_handler_.n_dofs()),
+        Utilities::MPI::n_mpi_processes(mpi_communicator_),
+        use_direct_ ? "direct solver" : "AMG-CG");
 }
 
 void ElastoplasticProblem::pin_vertex(AffineConstraints<double>& constraints,
@@ -370,7 +372,8 @@ void ElastoplasticProblem::assemble_system() {
     assemble_boundary_terms(cell, local_u, cell_matrix, cell_rhs, cell_scale);
 
     cell->get_dof_indices(dofs);
-    constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_, system_rhs_);
+    constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_,
+                                            system_rhs_);
     constraints_.distribute_local_to_global(cell_scale, dofs, force_scale_);
     if (periodic_)
       for (unsigned a = 0; a < 3; ++a)
@@ -461,7 +464,8 @@ bool ElastoplasticProblem::newton(double load) {
   };
   assemble_system();
   double rho = scaled_residual(), phi = merit(), first = rho;
-  Vector update(locally_owned_dofs_, mpi_communicator_), start(locally_owned_dofs_, mpi_communicator_);
+  Vector update(locally_owned_dofs_, mpi_communicator_),
+      start(locally_owned_dofs_, mpi_communicator_);
   for (int iteration = 0;; ++iteration) {
     record.residuals.push_back(rho);
     if (std::getenv("CERMET_FE_DEBUG") && is_root())
@@ -568,9 +572,9 @@ void ElastoplasticProblem::follow_load_path(const std::vector<double>& targets,
       on_converged(load, reached ? static_cast<int>(next) : -1);
       const auto& rec = newton_records_.back();
       std::ostringstream os;
-      os << label_ << " step " << (next + 1) << "/" << targets.size() << "  load "
-         << load << "  " << describe_state(load) << "  Newton " << rec.residuals.size() - 1
-         << " it (" << rec.linear_iterations << " linear), residual " << rec.residuals.back();
+      os << label_ << " step " << (next + 1) << "/" << targets.size() << "  load " << load << "  "
+         << describe_state(load) << "  Newton " << rec.residuals.size() - 1 << " it ("
+         << rec.linear_iterations << " linear), residual " << rec.residuals.back();
       progress(load / targets.back(), os.str());
       if (reached) {
         ++next;

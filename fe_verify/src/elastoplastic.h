@@ -33,8 +33,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cermet/io/progress.hpp"
 #include "cermet/fe/fe_run.hpp"
+#include "cermet/io/progress.hpp"
 #include "settings.h"
 
 namespace cermet::fe {
@@ -73,8 +73,8 @@ struct Timings {
 
 /// Mandel basis of the in-plane macro strains: E_xx, E_yy and the shear with ε_xy = ε_yx = 1.
 inline const std::array<Mandel4, 3>& macro_basis() {
-  static const std::array<Mandel4, 3> basis = {
-      Mandel4{1, 0, 0, 0}, Mandel4{0, 1, 0, 0}, Mandel4{0, 0, 0, kSqrt2}};
+  static const std::array<Mandel4, 3> basis = {Mandel4{1, 0, 0, 0}, Mandel4{0, 1, 0, 0},
+                                               Mandel4{0, 0, 0, kSqrt2}};
   return basis;
 }
 
@@ -101,7 +101,8 @@ class ElastoplasticProblem {
   const Vector& solution() const { return solution_; }
   /// Displacement including the macro part Ē·x (RVE); ghosted.
   Vector total_displacement() const;
-  std::vector<std::shared_ptr<const QuadraturePointData>> point_data(const CellIterator& cell) const;
+  std::vector<std::shared_ptr<const QuadraturePointData>> point_data(
+      const CellIterator& cell) const;
   /// The macro strain added to every point's strain (zero outside the RVE).
   virtual Mandel4 macro_strain() const { return {}; }
   MPI_Comm mpi_communicator() const { return mpi_communicator_; }
@@ -157,11 +158,10 @@ class ElastoplasticProblem {
   virtual void before_assembly() {}
   /// Boundary terms of one locally owned cell (contact): adds to the tangent, to the right-hand
   /// side (= −residual) and to the force scale.
-  virtual void assemble_boundary_terms(const typename dealii::DoFHandler<dim>::active_cell_iterator&,
-                                       const dealii::Vector<double>& /*local_u*/,
-                                       dealii::FullMatrix<double>& /*matrix*/,
-                                       dealii::Vector<double>& /*rhs*/,
-                                       dealii::Vector<double>& /*scale*/) {}
+  virtual void assemble_boundary_terms(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator&,
+      const dealii::Vector<double>& /*local_u*/, dealii::FullMatrix<double>& /*matrix*/,
+      dealii::Vector<double>& /*rhs*/, dealii::Vector<double>& /*scale*/) {}
   virtual void after_assembly() {}
   /// Scaled residual of extra (macro) equations, 0 if none.
   virtual double extra_residual() const { return 0; }
@@ -203,9 +203,9 @@ class ElastoplasticProblem {
   dealii::IndexSet locally_owned_dofs_, locally_relevant_dofs_;
   dealii::AffineConstraints<double> constraints_;
   dealii::TrilinosWrappers::SparseMatrix system_matrix_;
-  Vector system_rhs_;     ///< −residual (owned)
-  Vector force_scale_;    ///< Σ |contributions| per DoF: the scale of the residual (owned)
-  Vector solution_;       ///< ghosted
+  Vector system_rhs_;   ///< −residual (owned)
+  Vector force_scale_;  ///< Σ |contributions| per DoF: the scale of the residual (owned)
+  Vector solution_;     ///< ghosted
   Vector converged_solution_, previous_solution_;  ///< owned
   std::vector<std::vector<bool>> constant_modes_;
   dealii::CellDataStorage<CellIterator, QuadraturePointData> qp_data_;
@@ -223,7 +223,8 @@ class ElastoplasticProblem {
   dealii::SolverControl direct_control_;
   std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_;
 
-  std::vector<Mandel4> strain_operators_;  ///< B̄_i(x_q) (Mandel), index i·n_q + q; same in every cell
+  std::vector<Mandel4>
+      strain_operators_;  ///< B̄_i(x_q) (Mandel), index i·n_q + q; same in every cell
   std::vector<double> JxW_;
 
   std::vector<NewtonRecord> newton_records_;

@@ -60,9 +60,7 @@ class RveProblem : public ElastoplasticProblem {
 
   nlohmann::json run(const std::filesystem::path& dir, const std::string& prefix);
 
-  Mandel4 macro_strain() const override {
-    return {macro_[0], macro_[1], 0.0, kSqrt2 * macro_[2]};
-  }
+  Mandel4 macro_strain() const override { return {macro_[0], macro_[1], 0.0, kSqrt2 * macro_[2]}; }
 
  private:
   struct CurvePoint {
@@ -88,7 +86,8 @@ class RveProblem : public ElastoplasticProblem {
   void restore_converged_state() override { macro_ = converged_macro_; }
   void extrapolate_extra_unknowns(double f) override {
     for (int j = 0; j < 3; ++j)
-      if (free_[j]) macro_[j] = converged_macro_[j] + f * (converged_macro_[j] - previous_macro_[j]);
+      if (free_[j])
+        macro_[j] = converged_macro_[j] + f * (converged_macro_[j] - previous_macro_[j]);
   }
   std::string describe_state(double) const override;
 
@@ -103,7 +102,7 @@ class RveProblem : public ElastoplasticProblem {
 
   std::array<double, 3> macro_{}, converged_macro_{}, previous_macro_{};
   std::array<double, 3> macro_start_{}, macro_update_{};  ///< of the current line search
-  std::array<bool, 3> free_{false, true, true};  ///< uniaxial stress: Σ_yy = Σ_xy = 0
+  std::array<bool, 3> free_{false, true, true};           ///< uniaxial stress: Σ_yy = Σ_xy = 0
   std::vector<CurvePoint> curve_;
 };
 
@@ -111,7 +110,8 @@ double RveProblem::extra_residual() const {
   double worst = 0;
   for (int j = 0; j < 3; ++j)
     if (free_[j]) worst = std::max(worst, std::abs(macro_stress_[j]));
-  return stress_magnitude_integral_ > 0 ? worst / stress_magnitude_integral_ : (worst > 0 ? 1.0 : 0.0);
+  return stress_magnitude_integral_ > 0 ? worst / stress_magnitude_integral_
+                                        : (worst > 0 ? 1.0 : 0.0);
 }
 
 double RveProblem::extra_residual_norm() const {
@@ -178,10 +178,12 @@ nlohmann::json RveProblem::effective_stiffness() {
     for (unsigned b = 0; b < 3; ++b) S(a, b) = macro_stiffness_(a, b) - (macro_coupling_[a] * X[b]);
   const double factor[3] = {1.0, 1.0, 0.5};  // E_xy has γ = 2
   for (unsigned a = 0; a < 3; ++a)
-    for (unsigned b = 0; b < 3; ++b) C(a, b) = 0.5 * (S(a, b) + S(b, a)) * factor[a] * factor[b] / area_;
+    for (unsigned b = 0; b < 3; ++b)
+      C(a, b) = 0.5 * (S(a, b) + S(b, a)) * factor[a] * factor[b] / area_;
   compliance.invert(C);
   const double K_strain = 0.25 * (C(0, 0) + C(0, 1) + C(1, 0) + C(1, 1));
-  const double K_stress = 1.0 / (compliance(0, 0) + compliance(0, 1) + compliance(1, 0) + compliance(1, 1));
+  const double K_stress =
+      1.0 / (compliance(0, 0) + compliance(0, 1) + compliance(1, 0) + compliance(1, 1));
   nlohmann::json j;
   nlohmann::json rows = nlohmann::json::array();
   for (unsigned a = 0; a < 3; ++a) rows.push_back({C(a, 0) * 1e-9, C(a, 1) * 1e-9, C(a, 2) * 1e-9});
@@ -198,9 +200,12 @@ nlohmann::json RveProblem::effective_stiffness() {
     for (int ix = window_.ix0; ix < window_.ix0 + window_.nx; ++ix) {
       const auto p = map_.phase_at(ix, iy);
       const bool nano = map_.nano_fraction[map_.index(ix, iy)] > 0;
-      if (is_particle(p)) ++ceramic;
-      else if (p == mixture::Phase::Binder && !nano) ++binder;
-      else ++other;
+      if (is_particle(p))
+        ++ceramic;
+      else if (p == mixture::Phase::Binder && !nano)
+        ++binder;
+      else
+        ++other;
     }
   const double f = double(ceramic) / double(ceramic + binder + other);
   j["ceramic_area_fraction"] = f;
@@ -223,7 +228,8 @@ nlohmann::json RveProblem::effective_stiffness() {
 nlohmann::json RveProblem::uniaxial_curve(const std::filesystem::path& dir,
                                           const std::string& prefix, StressField& field) {
   std::vector<double> targets;
-  for (int k = 1; k <= settings_.load_steps; ++k) targets.push_back(double(k) / settings_.load_steps);
+  for (int k = 1; k <= settings_.load_steps; ++k)
+    targets.push_back(double(k) / settings_.load_steps);
   macro_ = {};
   converged_macro_ = previous_macro_ = {};
   solution_ = 0;
@@ -273,7 +279,8 @@ nlohmann::json RveProblem::uniaxial_curve(const std::filesystem::path& dir,
   for (int iy = window_.iy0; iy < window_.iy0 + window_.ny; ++iy)
     for (int ix = window_.ix0; ix < window_.ix0 + window_.nx; ++ix) {
       const std::size_t k = map_.index(ix, iy);
-      homogeneous &= map_.phase[k] == map_.phase[k0] && map_.tic_fraction[k] == map_.tic_fraction[k0] &&
+      homogeneous &= map_.phase[k] == map_.phase[k0] &&
+                     map_.tic_fraction[k] == map_.tic_fraction[k0] &&
                      map_.nano_fraction[k] == map_.nano_fraction[k0];
     }
   if (homogeneous && settings_.specimen.plane == scene::PlaneModel::PlaneStress) {

@@ -18,15 +18,16 @@ void complete_intensity(FieldSample& s, const std::array<Mandel4, 2>& grad) {
   const double m = mean_stress(s.stress);
   const Mandel4 dev = {s.stress[0] - m, s.stress[1] - m, s.stress[2] - m, s.stress[3]};
   for (int d = 0; d < 2; ++d)
-    s.grad_sigma_int_Pa_per_m[d] = s.sigma_int_Pa > 0 ? 1.5 * dot(dev, grad[d]) / s.sigma_int_Pa : 0.0;
+    s.grad_sigma_int_Pa_per_m[d] =
+        s.sigma_int_Pa > 0 ? 1.5 * dot(dev, grad[d]) / s.sigma_int_Pa : 0.0;
 }
 
 std::vector<Point2> read_points_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   const auto fail = [&](int line, const std::string& what) {
-    throw io::InputError(io::input_message(file.string() + (line > 0 ? ":" + std::to_string(line) : ""),
-                                           "fe.sample_points", what,
-                                           "a CSV with a header naming x_um and y_um"));
+    throw io::InputError(
+        io::input_message(file.string() + (line > 0 ? ":" + std::to_string(line) : ""),
+                          "fe.sample_points", what, "a CSV with a header naming x_um and y_um"));
   };
   if (!in) fail(0, "cannot read the file");
   std::string line;
@@ -70,7 +71,8 @@ std::vector<Point2> RegularGrid::points() const {
   std::vector<Point2> p;
   p.reserve(std::size_t(nx) * ny);
   for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) p.push_back({x0_m + (i + 0.5) * spacing_m, y0_m + (j + 0.5) * spacing_m});
+    for (int i = 0; i < nx; ++i)
+      p.push_back({x0_m + (i + 0.5) * spacing_m, y0_m + (j + 0.5) * spacing_m});
   return p;
 }
 
@@ -177,8 +179,9 @@ struct Handle {
 void write_2d(hid_t file, const char* name, const std::vector<double>& data, int nx, int ny) {
   const hsize_t dims[2] = {hsize_t(ny), hsize_t(nx)};
   Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  Handle set(H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Dclose);
+  Handle set(
+      H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
   if (set < 0 || H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     throw std::runtime_error(std::string("HDF5: cannot write dataset ") + name);
 }
@@ -223,8 +226,10 @@ void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
     write_2d(f, name, d, g.nx, g.ny);
   };
   field("sigma_int_MPa", [](const FieldSample& s) { return s.sigma_int_Pa * 1e-6; });
-  field("dsigma_int_dx_MPa_per_um", [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[0] * 1e-12; });
-  field("dsigma_int_dy_MPa_per_um", [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[1] * 1e-12; });
+  field("dsigma_int_dx_MPa_per_um",
+        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[0] * 1e-12; });
+  field("dsigma_int_dy_MPa_per_um",
+        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[1] * 1e-12; });
   field("sigma_xx_MPa", [](const FieldSample& s) { return s.stress[0] * 1e-6; });
   field("sigma_yy_MPa", [](const FieldSample& s) { return s.stress[1] * 1e-6; });
   field("sigma_zz_MPa", [](const FieldSample& s) { return s.stress[2] * 1e-6; });
@@ -236,13 +241,15 @@ void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
   write_attr(f, "origin_x_um", g.x0_m * 1e6);
   write_attr(f, "origin_y_um", g.y0_m * 1e6);
   write_attr(f, "spacing_um", g.spacing_m * 1e6);
-  write_attr(f, "layout", std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
-                                      "origin + (i + 0.5, j + 0.5) * spacing"));
+  write_attr(f, "layout",
+             std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
+                         "origin + (i + 0.5, j + 0.5) * spacing"));
   write_attr(f, "source", std::string("cermet-fe"));
 }
 
 void write_interface_csv(const std::filesystem::path& file, const std::vector<InterfaceEdge>& edges,
-                         const std::vector<FieldSample>& binder, const std::vector<FieldSample>& particle) {
+                         const std::vector<FieldSample>& binder,
+                         const std::vector<FieldSample>& particle) {
   auto out = open_csv(file);
   out << "x_um,y_um,normal_x,normal_y,dsigma_int_dn_binder_MPa_per_um,"
          "dsigma_int_dn_particle_MPa_per_um,sigma_int_binder_MPa,sigma_int_particle_MPa\n";
@@ -250,7 +257,9 @@ void write_interface_csv(const std::filesystem::path& file, const std::vector<In
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const auto& e = edges[k];
     const auto dn = [&](const FieldSample& s) {
-      return s.found ? (s.grad_sigma_int_Pa_per_m[0] * e.normal[0] + s.grad_sigma_int_Pa_per_m[1] * e.normal[1]) * 1e-12
+      return s.found ? (s.grad_sigma_int_Pa_per_m[0] * e.normal[0] +
+                        s.grad_sigma_int_Pa_per_m[1] * e.normal[1]) *
+                           1e-12
                      : nan;
     };
     out << e.midpoint_m[0] * 1e6 << ',' << e.midpoint_m[1] * 1e6 << ',' << e.normal[0] << ','

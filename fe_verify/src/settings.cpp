@@ -82,7 +82,8 @@ namespace {
 template <std::size_t N>
 std::array<double, N> fixed_list(const io::Parameters& p, const std::string& key, double scale) {
   const auto v = p.real_list(key);
-  if (v.size() != N) p.fail(key, "expected " + std::to_string(N) + " values", std::to_string(N) + " numbers");
+  if (v.size() != N)
+    p.fail(key, "expected " + std::to_string(N) + " values", std::to_string(N) + " numbers");
   std::array<double, N> out{};
   for (std::size_t i = 0; i < N; ++i) out[i] = v[i] * scale;
   return out;
@@ -102,8 +103,10 @@ Settings read_settings(const io::Parameters& p) {
   const std::string dil = p.text("fe.dilatation");
   s.bbar = dil == "bbar" || (dil == "auto" && s.specimen.plane == scene::PlaneModel::PlaneStrain);
   if (dil == "bbar" && s.specimen.plane == scene::PlaneModel::PlaneStress)
-    p.fail("fe.dilatation", "B-bar applies to plane strain only (plane stress has no "
-                            "incompressibility constraint)", "auto or standard in plane stress");
+    p.fail("fe.dilatation",
+           "B-bar applies to plane strain only (plane stress has no "
+           "incompressibility constraint)",
+           "auto or standard in plane stress");
   s.newton.max_iterations = static_cast<int>(p.integer("fe.newton_max_iterations"));
   s.newton.tolerance = p.real("fe.newton_tolerance");
   s.newton.max_cutbacks = static_cast<int>(p.integer("fe.max_cutbacks"));
@@ -122,7 +125,8 @@ Settings read_settings(const io::Parameters& p) {
   if (p.has("rve.window_um")) {
     s.rve_window_m = fixed_list<4>(p, "rve.window_um", 1e-6);
     if (!((*s.rve_window_m)[2] > 0 && (*s.rve_window_m)[3] > 0))
-      p.fail("rve.window_um", "the window width and height must be positive", "x0, y0, w > 0, h > 0");
+      p.fail("rve.window_um", "the window width and height must be positive",
+             "x0, y0, w > 0, h > 0");
   }
   s.rve_max_strain = p.real("rve.max_strain");
   s.rve_slope_fit_start = p.real("rve.slope_fit_start");
@@ -133,9 +137,11 @@ Settings read_settings(const io::Parameters& p) {
     const auto v = p.real_list("fe.probe_points_um");
     if (v.size() % 2 != 0)
       p.fail("fe.probe_points_um", "an odd number of coordinates", "pairs x, y in um");
-    for (std::size_t i = 0; i < v.size(); i += 2) s.probe_points_m.push_back({v[i] * 1e-6, v[i + 1] * 1e-6});
+    for (std::size_t i = 0; i < v.size(); i += 2)
+      s.probe_points_m.push_back({v[i] * 1e-6, v[i + 1] * 1e-6});
   }
-  if (p.has("fe.metric_region_um")) s.metric_region_m = fixed_list<4>(p, "fe.metric_region_um", 1e-6);
+  if (p.has("fe.metric_region_um"))
+    s.metric_region_m = fixed_list<4>(p, "fe.metric_region_um", 1e-6);
   s.output_fields = p.boolean("fe.output_fields");
   s.output_every = static_cast<int>(p.integer("fe.output_every"));
   return s;
@@ -157,7 +163,8 @@ nlohmann::json to_json(const Settings& s) {
   return j;
 }
 
-mixture::PhaseMap load_phase_map(const Settings& s, const std::optional<std::filesystem::path>& file,
+mixture::PhaseMap load_phase_map(const Settings& s,
+                                 const std::optional<std::filesystem::path>& file,
                                  const io::Parameters& params, const std::string& key) {
   using mixture::PhaseMap;
   if (file) {
@@ -207,7 +214,9 @@ double MaterialField::interpolated_c(double x, double y) const {
   const int iy = std::min(static_cast<int>(fy), map_.ny - 2 < 0 ? 0 : map_.ny - 2);
   const int jx = std::min(ix + 1, map_.nx - 1), jy = std::min(iy + 1, map_.ny - 1);
   const double tx = fx - ix, ty = fy - iy;
-  const auto c = [&](int i, int j) { return static_cast<double>(map_.tic_fraction[map_.index(i, j)]); };
+  const auto c = [&](int i, int j) {
+    return static_cast<double>(map_.tic_fraction[map_.index(i, j)]);
+  };
   const double v = (1 - tx) * (1 - ty) * c(ix, iy) + tx * (1 - ty) * c(jx, iy) +
                    (1 - tx) * ty * c(ix, jy) + tx * ty * c(jx, jy);
   return std::clamp(v, 0.0, 1.0);

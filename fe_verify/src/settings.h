@@ -31,7 +31,7 @@ struct NewtonSettings {
 struct LinearSettings {
   LinearSolver solver = LinearSolver::Auto;
   unsigned direct_max_dofs = 100000;  ///< auto: direct below this size on one rank
-  double tolerance_floor = 1e-12;  ///< smallest relative CG tolerance of the forcing term
+  double tolerance_floor = 1e-12;     ///< smallest relative CG tolerance of the forcing term
   int max_iterations = 10000;
 };
 
@@ -75,7 +75,8 @@ nlohmann::json to_json(const Settings& s);
 
 /// The phase map of the run: the given one, the file of [fe] phase_map, or a homogeneous map of
 /// the specimen (bending) / of 16 × 16 pixels (RVE).
-mixture::PhaseMap load_phase_map(const Settings& s, const std::optional<std::filesystem::path>& file,
+mixture::PhaseMap load_phase_map(const Settings& s,
+                                 const std::optional<std::filesystem::path>& file,
                                  const io::Parameters& params, const std::string& key);
 
 /// Material of the points of a phase map: phase and nano content by direct pixel lookup; inside

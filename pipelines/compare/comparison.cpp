@@ -26,15 +26,18 @@ nlohmann::json read_json(const fs::path& file) {
 
 nlohmann::json make_check(const std::string& name, double value, const std::string& relation,
                           double tolerance, const std::string& why) {
-  const bool ok = std::isfinite(value) && (relation == "<=" ? value <= tolerance : value >= tolerance);
-  return {{"name", name},         {"value", value}, {"relation", relation},
-          {"tolerance", tolerance}, {"passed", ok},  {"why", why}};
+  const bool ok =
+      std::isfinite(value) && (relation == "<=" ? value <= tolerance : value >= tolerance);
+  return {{"name", name},           {"value", value}, {"relation", relation},
+          {"tolerance", tolerance}, {"passed", ok},   {"why", why}};
 }
 
 namespace {
 
 /// JSON number or null (NaN and infinities are not JSON).
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 /// A JSON value at a pointer, or null.
 nlohmann::json at(const nlohmann::json& j, const std::string& pointer) {
@@ -91,11 +94,12 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
   const nlohmann::json mca_summary = read_json(mca_dir / "summary.json");
   const nlohmann::json fe_summary = read_json(fe_dir / "summary.json");
   if (fe_points.rows() != mca.rows())
-    throw io::InputError(io::input_message(
-        (fe_dir / "samples.csv").string(), "fe.sample_points",
-        std::to_string(fe_points.rows()) + " samples for " + std::to_string(mca.rows()) + " automata",
-        "the FE sampled at every automaton centre of " +
-            (mca_dir / "stress_at_comparison_angle.csv").string()));
+    throw io::InputError(
+        io::input_message((fe_dir / "samples.csv").string(), "fe.sample_points",
+                          std::to_string(fe_points.rows()) + " samples for " +
+                              std::to_string(mca.rows()) + " automata",
+                          "the FE sampled at every automaton centre of " +
+                              (mca_dir / "stress_at_comparison_angle.csv").string()));
 
   // Reference coordinates: the FE is small-strain, its field lives on the undeformed specimen.
   const PointField mca_field = column_field(mca, "x_ref_um", "y_ref_um", "sigma_int_MPa");
@@ -132,14 +136,15 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
   }
 
   // Interface gradients: the common operator on both fields at the automaton centres.
-  const auto pairs = interface_pairs(mca_field, mca.column("tic_fraction"), s.automaton_size_m,
-                                     s.gradient_region);
+  const auto pairs =
+      interface_pairs(mca_field, mca.column("tic_fraction"), s.automaton_size_m, s.gradient_region);
   nlohmann::json j;
   j["angles_deg"] = {{"mca", at(mca_summary, "/results/comparison_state/bending_angle_deg")},
                      {"fe", at(fe_summary, "/results/bending/final/bending_angle_deg")}};
   j["smoothing"] = {
-      {"kernel", "Gaussian, standard deviation l, normalised weights (local weighted mean), "
-                 "sources within 3 l"},
+      {"kernel",
+       "Gaussian, standard deviation l, normalised weights (local weighted mean), "
+       "sources within 3 l"},
       {"length_um", s.smoothing_length_m * 1e6},
       {"length_d", s.smoothing_length_m / s.automaton_size_m},
       {"automaton_size_um", s.automaton_size_m * 1e6},
@@ -148,8 +153,9 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
        {{"mca", "sigma_int of every automaton at its reference centre"},
         {"fe", "sigma_int on the FE's regular grid (grid.csv)"}}}};
   j["region"] = {{"clearance_um", s.clearance_m * 1e6},
-                 {"rule", "inside the specimen and at least clearance_um from the surface of every "
-                          "support and of the mandrel (reference positions)"},
+                 {"rule",
+                  "inside the specimen and at least clearance_um from the surface of every "
+                  "support and of the mandrel (reference positions)"},
                  {"grid_points", main.points}};
   j["sigma_int"] = to_json(main, "mca", "fe", region);
   j["sigma_int_fe_at_automata"] = to_json(same_points, "mca", "fe", region);
@@ -177,15 +183,16 @@ nlohmann::json interface_gradient_ratios(const nlohmann::json& narrow, const nlo
   // the typical one; the median is what the maps of Fig. 8 show.
   const auto r = [&](const std::string& pointer) {
     const double v = ratio(at(narrow, pointer), at(wide, pointer));
-    return nlohmann::json{{"narrow", at(narrow, pointer)}, {"wide", at(wide, pointer)},
+    return nlohmann::json{{"narrow", at(narrow, pointer)},
+                          {"wide", at(wide, pointer)},
                           {"ratio_narrow_to_wide", number(v)}};
   };
-  return {{"mca_native_across", r("/interface_gradient/mca_native/across_MPa_per_um/median")},
-          {"fe_native_binder_side",
-           r("/interface_gradient/fe_native/binder_side_MPa_per_um/median")},
-          {"common_operator_mca", r("/interface_gradient/common_operator/mca/median")},
-          {"common_operator_fe", r("/interface_gradient/common_operator/fe/median")},
-          {"statistic", "median over the interface pairs/edges of the central region"}};
+  return {
+      {"mca_native_across", r("/interface_gradient/mca_native/across_MPa_per_um/median")},
+      {"fe_native_binder_side", r("/interface_gradient/fe_native/binder_side_MPa_per_um/median")},
+      {"common_operator_mca", r("/interface_gradient/common_operator/mca/median")},
+      {"common_operator_fe", r("/interface_gradient/common_operator/fe/median")},
+      {"statistic", "median over the interface pairs/edges of the central region"}};
 }
 
 nlohmann::json compare_rve(const fs::path& mca_dir, const fs::path& fe_dir,
@@ -193,44 +200,47 @@ nlohmann::json compare_rve(const fs::path& mca_dir, const fs::path& fe_dir,
   const nlohmann::json mca = read_json(mca_dir / "summary.json");
   const nlohmann::json fe = read_json(fe_dir / "summary.json");
   const Table series = Table::read_csv(mca_dir / "series.csv");
-  const LinearFit mca_slope = hardening_slope(series.column("axial_strain"),
-                                              series.column("stress_grips_MPa"),
-                                              s.slope_fit_from_strain);
+  const LinearFit mca_slope = hardening_slope(
+      series.column("axial_strain"), series.column("stress_grips_MPa"), s.slope_fit_from_strain);
   const auto mca_E = at(mca, "/results/apparent_modulus_GPa");
   const auto fe_E = at(fe, "/results/rve/main/effective_stiffness/uniaxial_modulus_GPa");
   const auto fe_H = at(fe, "/results/rve/main/uniaxial/hardening_slope_GPa");
   const double mca_H = mca_slope.points >= 2 ? mca_slope.slope * 1e-3 : NAN;  // MPa → GPa
   const double dE = ratio(mca_E, fe_E) - 1.0;
   const double dH = fe_H.is_number() ? mca_H / fe_H.get<double>() - 1.0 : NAN;
-  return {{"youngs_modulus_GPa",
-           {{"mca", mca_E},
-            {"fe", fe_E},
-            {"relative_difference", number(dE)},
-            {"mca_rule", "least-squares slope of grip stress vs gauge strain over 1e-4 <= |e| <= "
-                         "5e-4 (cermet-mca uniaxial)"},
-            {"fe_rule", "1 / S_11 of the periodic effective stiffness (plane model of the scene)"}}},
-          {"hardening_slope_GPa",
-           {{"mca", number(mca_H)},
-            {"fe", fe_H},
-            {"relative_difference", number(dH)},
-            {"fit_from_strain", s.slope_fit_from_strain},
-            {"mca_fit", to_json(mca_slope, "MPa")},
-            {"rule", "least-squares slope of axial stress vs axial strain from fit_from_strain to "
-                     "the end of the curve (the FE's rve.slope_fit_start rule, applied to both)"}}},
-          {"mca_effective_height_um", at(mca, "/results/effective_height_um")},
-          {"fe_window", at(fe, "/results/phase_map")}};
+  return {
+      {"youngs_modulus_GPa",
+       {{"mca", mca_E},
+        {"fe", fe_E},
+        {"relative_difference", number(dE)},
+        {"mca_rule",
+         "least-squares slope of grip stress vs gauge strain over 1e-4 <= |e| <= "
+         "5e-4 (cermet-mca uniaxial)"},
+        {"fe_rule", "1 / S_11 of the periodic effective stiffness (plane model of the scene)"}}},
+      {"hardening_slope_GPa",
+       {{"mca", number(mca_H)},
+        {"fe", fe_H},
+        {"relative_difference", number(dH)},
+        {"fit_from_strain", s.slope_fit_from_strain},
+        {"mca_fit", to_json(mca_slope, "MPa")},
+        {"rule",
+         "least-squares slope of axial stress vs axial strain from fit_from_strain to "
+         "the end of the curve (the FE's rve.slope_fit_start rule, applied to both)"}}},
+      {"mca_effective_height_um", at(mca, "/results/effective_height_um")},
+      {"fe_window", at(fe, "/results/phase_map")}};
 }
 
 nlohmann::json compare_stiffness(const fs::path& mca_dir, const fs::path& fe_dir,
                                  double angle_min_deg, double angle_max_deg) {
-  const LinearFit mca = bending_stiffness(Table::read_csv(mca_dir / "series.csv"), angle_min_deg,
-                                          angle_max_deg);
-  const LinearFit fe = bending_stiffness(Table::read_csv(fe_dir / "load_curve.csv"),
-                                         angle_min_deg, angle_max_deg);
+  const LinearFit mca =
+      bending_stiffness(Table::read_csv(mca_dir / "series.csv"), angle_min_deg, angle_max_deg);
+  const LinearFit fe =
+      bending_stiffness(Table::read_csv(fe_dir / "load_curve.csv"), angle_min_deg, angle_max_deg);
   const double r = mca.points >= 2 && fe.points >= 2 && mca.slope != 0 ? fe.slope / mca.slope : NAN;
-  return {{"rule", "least-squares slope (with intercept) of mandrel force per unit thickness vs "
-                   "mandrel deflection over the bending-angle window, rows before the first "
-                   "broken bond; N/m per um"},
+  return {{"rule",
+           "least-squares slope (with intercept) of mandrel force per unit thickness vs "
+           "mandrel deflection over the bending-angle window, rows before the first "
+           "broken bond; N/m per um"},
           {"angle_window_deg", {angle_min_deg, angle_max_deg}},
           {"mca", to_json(mca, "N_per_m_per_um")},
           {"fe_homogeneous", to_json(fe, "N_per_m_per_um")},

@@ -24,10 +24,10 @@ struct BendingComparisonSettings {
   double width_m = 130e-6, height_m = 24e-6;
   std::vector<Cylinder> cylinders;  ///< supports and mandrel, reference positions
   double automaton_size_m = 1e-6;
-  double smoothing_length_m = 2e-6;  ///< Gaussian standard deviation ℓ
+  double smoothing_length_m = 2e-6;           ///< Gaussian standard deviation ℓ
   std::vector<double> sensitivity_lengths_m;  ///< further ℓ reported (not checked)
   double grid_spacing_m = 0.5e-6;
-  double clearance_m = 24e-6;  ///< compared points lie at least this far from every cylinder
+  double clearance_m = 24e-6;      ///< compared points lie at least this far from every cylinder
   GradientRegion gradient_region;  ///< the central part of the interface metrics
   std::size_t extremes = 5;
 };
@@ -50,7 +50,8 @@ struct RveComparisonSettings {
 };
 /// MCA uniaxial run on the RVE window (mca_dir: summary.json apparent_modulus_GPa, series.csv
 /// axial_strain and stress_grips_MPa) against the FE RVE (fe_dir/summary.json).
-nlohmann::json compare_rve(const std::filesystem::path& mca_dir, const std::filesystem::path& fe_dir,
+nlohmann::json compare_rve(const std::filesystem::path& mca_dir,
+                           const std::filesystem::path& fe_dir,
                            const RveComparisonSettings& settings);
 
 /// Initial bending stiffness of the MCA run (mca_dir/series.csv) against the FE homogeneous

@@ -32,7 +32,9 @@ struct Grid {
   double x(int i) const { return x0_m + (i + 0.5) * spacing_m; }
   double y(int j) const { return y0_m + (j + 0.5) * spacing_m; }
   std::size_t size() const { return std::size_t(nx) * std::size_t(ny); }
-  std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(nx) + std::size_t(i); }
+  std::size_t index(int i, int j) const {
+    return std::size_t(j) * std::size_t(nx) + std::size_t(i);
+  }
 };
 /// The grid over a W × H specimen: spacing H/round(H/h) (rows fill the height exactly, where the
 /// bending stress peaks), columns round(W/spacing) centred on the width.

@@ -22,8 +22,8 @@ bool GradientRegion::contains(double x, double y) const {
 }
 
 std::vector<std::array<std::size_t, 2>> interface_pairs(const PointField& p,
-                                                        const std::vector<double>& c,
-                                                        double d, const GradientRegion& region) {
+                                                        const std::vector<double>& c, double d,
+                                                        const GradientRegion& region) {
   // Bin the automata in cells of the neighbour reach: a pair lies in the same or adjacent cells.
   const double reach = kNeighbourReach * d;
   std::map<std::pair<long, long>, std::vector<std::size_t>> cells;
@@ -41,7 +41,8 @@ std::vector<std::array<std::size_t, 2>> interface_pairs(const PointField& p,
         if (it == cells.end()) continue;
         for (std::size_t j : it->second) {
           if (c[j] >= 1.0 || !region.contains(p.x_m[j], p.y_m[j])) continue;
-          if (std::hypot(p.x_m[j] - p.x_m[i], p.y_m[j] - p.y_m[i]) <= reach) pairs.push_back({i, j});
+          if (std::hypot(p.x_m[j] - p.x_m[i], p.y_m[j] - p.y_m[i]) <= reach)
+            pairs.push_back({i, j});
         }
       }
   }

@@ -38,9 +38,9 @@ Table Table::read_csv(const std::filesystem::path& file) {
   t.file_ = file;
   std::ifstream in(file);
   const auto fail = [&](long line, const std::string& what) {
-    throw io::InputError(io::input_message(
-        file.string() + (line > 0 ? ":" + std::to_string(line) : ""), "csv", what,
-        "a CSV file with a header line of column names and numeric rows"));
+    throw io::InputError(
+        io::input_message(file.string() + (line > 0 ? ":" + std::to_string(line) : ""), "csv", what,
+                          "a CSV file with a header line of column names and numeric rows"));
   };
   if (!in) fail(0, "cannot read the file");
   std::string line;

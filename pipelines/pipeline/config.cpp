@@ -38,9 +38,10 @@ void declare_pipeline_keys(io::ParameterSchema& s) {
   s.boolean("pipeline.multiscale", true,
             "Multiscale loop: an FE homogeneous beam with the RVE's effective properties against "
             "the MCA specimen's initial bending stiffness (needs pipeline.rve)");
-  s.boolean("pipeline.rve_plasticity", true,
-            "RVE runs (MCA and FE) elastic-plastic even when effects.plasticity = false: their "
-            "hardening slopes are what the RVE comparison is for (false: follow effects.plasticity)");
+  s.boolean(
+      "pipeline.rve_plasticity", true,
+      "RVE runs (MCA and FE) elastic-plastic even when effects.plasticity = false: their "
+      "hardening slopes are what the RVE comparison is for (false: follow effects.plasticity)");
   s.real("pipeline.rve_automaton_size_um", 0.0, 0.0, 100.0, "um",
          "Automaton size of the MCA RVE run (absent: mca.automaton_size_um)");
   s.optional();
@@ -140,8 +141,9 @@ Config read_config(const io::Parameters& p) {
 
   // The MCA must reach the comparison angle: its state there is what the FE is compared with.
   if (p.real("bending.max_angle_deg") < p.real("bending.comparison_angle_deg"))
-    p.fail("bending.max_angle_deg", "below bending.comparison_angle_deg: the MCA run would stop "
-                                    "before the state the FE is compared with",
+    p.fail("bending.max_angle_deg",
+           "below bending.comparison_angle_deg: the MCA run would stop "
+           "before the state the FE is compared with",
            ">= bending.comparison_angle_deg");
 
   const scene::Specimen specimen = scene::read_specimen(p);
@@ -151,8 +153,10 @@ Config read_config(const io::Parameters& p) {
   b.height_m = specimen.height_m;
   const double xc = 0.5 * specimen.width_m;
   b.cylinders = {
-      {"left support", xc - 0.5 * fixture.span_m, -fixture.support_radius_m, fixture.support_radius_m},
-      {"right support", xc + 0.5 * fixture.span_m, -fixture.support_radius_m, fixture.support_radius_m},
+      {"left support", xc - 0.5 * fixture.span_m, -fixture.support_radius_m,
+       fixture.support_radius_m},
+      {"right support", xc + 0.5 * fixture.span_m, -fixture.support_radius_m,
+       fixture.support_radius_m},
       {"mandrel", xc, specimen.height_m + fixture.mandrel_radius_m, fixture.mandrel_radius_m}};
   b.automaton_size_m = p.real("mca.automaton_size_um") * 1e-6;
   b.smoothing_length_m = p.real("compare.smoothing_length_d") * b.automaton_size_m;

@@ -31,7 +31,8 @@ struct Config {
   std::vector<std::string> interfaces;  ///< "narrow", "wide"
   bool rve = true;
   bool multiscale = true;
-  bool rve_plasticity = true;  ///< the RVE runs are elastic-plastic whatever effects.plasticity says
+  bool rve_plasticity =
+      true;  ///< the RVE runs are elastic-plastic whatever effects.plasticity says
   std::array<double, 4> rve_window_um{};  ///< x0, y0, width, height (needed by rve, multiscale)
   std::optional<double> rve_automaton_size_um;
   std::array<double, 2> stiffness_window_deg{0.2, 2.0};

@@ -69,7 +69,9 @@ EffectiveElasticity effective_elasticity(const nlohmann::json& summary, scene::P
   const auto& c = eff.at("voigt_GPa");
   // In-plane compliance S = C⁻¹ (3×3, Voigt with engineering shear); S11 and S12 need only the
   // cofactors of the first row.
-  const auto C = [&](int i, int j) { return c.at(std::size_t(i)).at(std::size_t(j)).get<double>() * 1e9; };
+  const auto C = [&](int i, int j) {
+    return c.at(std::size_t(i)).at(std::size_t(j)).get<double>() * 1e9;
+  };
   const double det = C(0, 0) * (C(1, 1) * C(2, 2) - C(1, 2) * C(2, 1)) -
                      C(0, 1) * (C(1, 0) * C(2, 2) - C(1, 2) * C(2, 0)) +
                      C(0, 2) * (C(1, 0) * C(2, 1) - C(1, 1) * C(2, 0));
@@ -94,19 +96,20 @@ std::string effective_material_ini(const EffectiveElasticity& e, const mixture::
                                    const mixture::Material& ceramic) {
   const double f = e.ceramic_area_fraction;
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "# Effective medium of the RVE (cermet-pipeline, multiscale loop): elastic constants "
-                "from the FE\n# periodic homogenisation; density mixed by area fraction %.4f; the "
-                "plastic and strength values\n# are the binder's (the beam is elastic, they only "
-                "keep the record valid).\n"
-                "[material]\nname = effective_medium\nE_GPa = %.10g\npoisson_ratio = %.10g\n"
-                "density_kg_per_m3 = %.10g\nyield_stress_MPa = %.10g\ntangent_modulus_GPa = "
-                "%.10g\nultimate_strain = %.10g\ntensile_strength_MPa = %.10g\nstrength_ratio = "
-                "%.10g\n",
-                f, e.youngs_modulus_Pa * 1e-9, e.poisson_ratio,
-                (1.0 - f) * binder.density_kg_per_m3 + f * ceramic.density_kg_per_m3,
-                binder.yield_stress_Pa * 1e-6, binder.tangent_modulus_Pa * 1e-9,
-                binder.ultimate_strain, binder.tensile_strength_Pa() * 1e-6, binder.strength_ratio);
+  std::snprintf(
+      buf, sizeof buf,
+      "# Effective medium of the RVE (cermet-pipeline, multiscale loop): elastic constants "
+      "from the FE\n# periodic homogenisation; density mixed by area fraction %.4f; the "
+      "plastic and strength values\n# are the binder's (the beam is elastic, they only "
+      "keep the record valid).\n"
+      "[material]\nname = effective_medium\nE_GPa = %.10g\npoisson_ratio = %.10g\n"
+      "density_kg_per_m3 = %.10g\nyield_stress_MPa = %.10g\ntangent_modulus_GPa = "
+      "%.10g\nultimate_strain = %.10g\ntensile_strength_MPa = %.10g\nstrength_ratio = "
+      "%.10g\n",
+      f, e.youngs_modulus_Pa * 1e-9, e.poisson_ratio,
+      (1.0 - f) * binder.density_kg_per_m3 + f * ceramic.density_kg_per_m3,
+      binder.yield_stress_Pa * 1e-6, binder.tangent_modulus_Pa * 1e-9, binder.ultimate_strain,
+      binder.tensile_strength_Pa() * 1e-6, binder.strength_ratio);
   return buf;
 }
 
@@ -116,9 +119,8 @@ BeamGeometry multiscale_beam(const scene::Specimen& specimen, double d, bool mca
   b.mca_rows = lattice.rows;
   // cermet-mca's convention (its uniaxial gauge and Timoshenko test): n rows of (√3/2)·d carry
   // load, the two free rows 5/6 of an interior one: (n − 1/3)·(√3/2)·d.
-  b.height_m = mca_effective_height
-                   ? (lattice.rows - 1.0 / 3.0) * lattice.geometry.row_spacing_m()
-                   : specimen.height_m;
+  b.height_m = mca_effective_height ? (lattice.rows - 1.0 / 3.0) * lattice.geometry.row_spacing_m()
+                                    : specimen.height_m;
   const int rows = std::max(8, int(std::lround(b.height_m / 1e-6)));
   b.pixel_m = b.height_m / rows;
   b.width_m = std::lround(specimen.width_m / b.pixel_m) * b.pixel_m;

@@ -19,7 +19,8 @@ namespace cermet::pipeline {
 std::array<int, 4> window_pixels(double pixel_size_m, const std::array<double, 4>& window_um);
 
 /// The window of `map` as a map of its own (generator record extended by the window).
-mixture::PhaseMap crop_phase_map(const mixture::PhaseMap& map, const std::array<double, 4>& window_um);
+mixture::PhaseMap crop_phase_map(const mixture::PhaseMap& map,
+                                 const std::array<double, 4>& window_um);
 
 /// Writes x_um, y_um of every automaton's reference centre from the MCA's
 /// stress_at_comparison_angle.csv (the FE is small-strain: its field lives on the undeformed body).

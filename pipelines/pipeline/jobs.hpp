@@ -12,11 +12,11 @@
 namespace cermet::pipeline {
 
 struct Job {
-  std::string name;                 ///< "mca/bending_narrow"
-  std::vector<std::string> after;   ///< names of jobs of the same batch that must finish first
-  std::filesystem::path program;    ///< executable
-  std::vector<std::string> args;    ///< arguments (without the program)
-  std::filesystem::path log;        ///< stdout and stderr of the run go here
+  std::string name;                ///< "mca/bending_narrow"
+  std::vector<std::string> after;  ///< names of jobs of the same batch that must finish first
+  std::filesystem::path program;   ///< executable
+  std::vector<std::string> args;   ///< arguments (without the program)
+  std::filesystem::path log;       ///< stdout and stderr of the run go here
   /// Called just before launch, after the jobs in `after` have finished (writes inputs derived
   /// from their outputs); may throw io::InputError.
   std::function<void()> prepare;

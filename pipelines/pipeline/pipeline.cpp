@@ -103,7 +103,8 @@ class Driver {
   std::string scene_of(const std::string& stage, const RunSpec& r) const {
     return program_scene(params_, schema_of(r.program), r.overrides,
                          "cermet-pipeline, stage " + stage + ", run " + r.name + "\n" + r.program +
-                             " --scene " + (stage_dir(stage) / "scenes" / (r.name + ".ini")).string() +
+                             " --scene " +
+                             (stage_dir(stage) / "scenes" / (r.name + ".ini")).string() +
                              " --out " + run_dir(stage, r.name).string());
   }
 
@@ -142,7 +143,8 @@ StagePlan Driver::plan(const std::string& stage) {
 StagePlan Driver::plan_mixture() {
   StagePlan p;
   p.inputs = params_.canonical({"materials.", "nano.", "interface."}) +
-             read_file(params_.path("materials.binder")) + read_file(params_.path("materials.ceramic"));
+             read_file(params_.path("materials.binder")) +
+             read_file(params_.path("materials.ceramic"));
   p.in_process_outputs = {"."};
   p.finish = [this](const StageStore& store) {
     const mixture::MaterialLaw law = mixture::read_material_law(params_);
@@ -184,7 +186,8 @@ StagePlan Driver::plan_structure() {
   p.finish = [this](const StageStore& store) {
     json results = json::object();
     for (const auto& k : config_.interfaces) {
-      json r = compare::read_json(store.dir() / k / "summary.json").value("results", json::object());
+      json r =
+          compare::read_json(store.dir() / k / "summary.json").value("results", json::object());
       results[k] = {{"phase_map", (store.dir() / k / "phase_map.h5").string()},
                     {"picture", (store.dir() / k / "phase_map.png").string()},
                     {"structure", r}};
@@ -245,7 +248,8 @@ StagePlan Driver::plan_mca() {
                         {},
                         {}});
     if (config_.rve) {
-      const auto map_px = window_pixels(params_.real("structure.pixel_um") * 1e-6, config_.rve_window_um);
+      const auto map_px =
+          window_pixels(params_.real("structure.pixel_um") * 1e-6, config_.rve_window_um);
       const double px_um = params_.real("structure.pixel_um");
       Overrides o = {{"scene.kind", "uniaxial"},
                      {"mca.material", "map"},
@@ -258,7 +262,8 @@ StagePlan Driver::plan_mca() {
                      // physics.
                      {"effects.fracture", "false"}};
       if (config_.rve_plasticity) o["effects.plasticity"] = "true";
-      if (config_.rve_automaton_size_um) o["mca.automaton_size_um"] = num(*config_.rve_automaton_size_um);
+      if (config_.rve_automaton_size_um)
+        o["mca.automaton_size_um"] = num(*config_.rve_automaton_size_um);
       p.runs.push_back({"rve_" + k, "cermet-mca", o, {}, {}});
     }
   }
@@ -267,8 +272,10 @@ StagePlan Driver::plan_mca() {
 
 StagePlan Driver::plan_fe() {
   StagePlan p;
-  const fs::path maps = stage_dir("structure"), mca_dir = stage_dir("mca"), inputs = stage_dir("fe") / "inputs";
-  const double xc = 0.5 * specimen_.width_m, half = params_.real("bending.metric_half_width_um") * 1e-6;
+  const fs::path maps = stage_dir("structure"), mca_dir = stage_dir("mca"),
+                 inputs = stage_dir("fe") / "inputs";
+  const double xc = 0.5 * specimen_.width_m,
+               half = params_.real("bending.metric_half_width_um") * 1e-6;
   const std::string metric_region = num((xc - half) * 1e6) + ", 0, " + num((xc + half) * 1e6) +
                                     ", " + num(specimen_.height_m * 1e6);
   for (const auto& k : config_.interfaces) {
@@ -298,8 +305,8 @@ StagePlan Driver::plan_fe() {
                       {}});
     if (config_.rve_plasticity) p.runs.back().overrides["effects.plasticity"] = "true";
     if (!config_.multiscale) continue;
-    const BeamGeometry beam = multiscale_beam(specimen_, params_.real("mca.automaton_size_um") * 1e-6,
-                                              config_.multiscale_mca_height);
+    const BeamGeometry beam = multiscale_beam(
+        specimen_, params_.real("mca.automaton_size_um") * 1e-6, config_.multiscale_mca_height);
     const fs::path material = inputs / (k + "_effective_material.ini");
     const fs::path rve_summary = run_dir("fe", "rve_" + k) / "summary.json";
     const int steps = std::max(4, int(std::lround(config_.stiffness_window_deg[1] / 0.2)));
@@ -335,8 +342,8 @@ StagePlan Driver::plan_fe() {
 
 StagePlan Driver::plan_compare() {
   StagePlan p;
-  p.inputs = params_.canonical({"compare.", "pipeline.", "specimen.", "bending.", "mca.automaton",
-                                "rve."});
+  p.inputs = params_.canonical(
+      {"compare.", "pipeline.", "specimen.", "bending.", "mca.automaton", "rve."});
   p.in_process_outputs = {"."};
   p.finish = [this](const StageStore& store) {
     const fs::path mca = stage_dir("mca"), fe = stage_dir("fe");
@@ -351,10 +358,12 @@ StagePlan Driver::plan_compare() {
       const auto& s = bending[k]["sigma_int"];
       const std::string l = num(params_.real("compare.smoothing_length_d"));
       checks.push_back(compare::make_check(
-          "sigma_int relative L2, MCA vs FE, " + k, s.value("relative_l2", NAN), "<=",
-          tol.max_relative_l2,
-          "issue 6: the pre-fracture stress-intensity maps of the two solvers agree after smoothing "
-          "at " + l + " d (the MCA value is an automaton average) away from the load points"));
+          "sigma_int relative L2, MCA vs FE, " + k, s.value("relative_l2", NAN),
+          "<=", tol.max_relative_l2,
+          "issue 6: the pre-fracture stress-intensity maps of the two solvers agree after "
+          "smoothing "
+          "at " +
+              l + " d (the MCA value is an automaton average) away from the load points"));
       checks.push_back(compare::make_check("sigma_int Pearson correlation, MCA vs FE, " + k,
                                            s.value("pearson", NAN), ">=", tol.min_correlation,
                                            "issue 6: the two maps put the highs and lows in the "
@@ -381,7 +390,8 @@ StagePlan Driver::plan_compare() {
     if (config_.rve) {
       json rve = json::object();
       compare::RveComparisonSettings rs;
-      rs.slope_fit_from_strain = params_.real("rve.slope_fit_start") * params_.real("rve.max_strain");
+      rs.slope_fit_from_strain =
+          params_.real("rve.slope_fit_start") * params_.real("rve.max_strain");
       for (const auto& k : config_.interfaces) {
         rve[k] = compare::compare_rve(mca / ("rve_" + k), fe / ("rve_" + k), rs);
         const auto d = rve[k]["youngs_modulus_GPa"]["relative_difference"];
@@ -420,15 +430,16 @@ StagePlan Driver::plan_compare() {
                                              : "specimen.height_um"}};
         const auto e = effective_elasticity(compare::read_json(fe / ("rve_" + k) / "summary.json"),
                                             specimen_.plane);
-        ms[k]["effective_medium"] = {{"E_GPa", e.youngs_modulus_Pa * 1e-9},
-                                     {"poisson_ratio", e.poisson_ratio},
-                                     {"shear_modulus_rve_GPa", e.shear_modulus_rve_Pa * 1e-9},
-                                     {"shear_modulus_isotropic_GPa", e.shear_modulus_isotropic_Pa * 1e-9}};
+        ms[k]["effective_medium"] = {
+            {"E_GPa", e.youngs_modulus_Pa * 1e-9},
+            {"poisson_ratio", e.poisson_ratio},
+            {"shear_modulus_rve_GPa", e.shear_modulus_rve_Pa * 1e-9},
+            {"shear_modulus_isotropic_GPa", e.shear_modulus_isotropic_Pa * 1e-9}};
         const auto r = ms[k]["ratio_fe_to_mca"];
         checks.push_back(compare::make_check(
             "multiscale bending stiffness |FE homogeneous / MCA - 1|, " + k,
-            r.is_number() ? std::abs(r.get<double>() - 1.0) : NAN, "<=",
-            tol.max_stiffness_difference,
+            r.is_number() ? std::abs(r.get<double>() - 1.0) : NAN,
+            "<=", tol.max_stiffness_difference,
             "issue 6: the RVE's effective properties predict the heterogeneous specimen's initial "
             "bending stiffness"));
       }
@@ -475,11 +486,14 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
     j.name = r.name;
     j.after = r.after;
     j.program = bin_dir_ / r.program;
-    j.args = {"--scene", scene.string(), "--out", run_dir(stage, r.name).string(), "--threads", "1"};
+    j.args = {"--scene", scene.string(), "--out", run_dir(stage, r.name).string(), "--threads",
+              "1"};
     j.log = logs / (r.name + ".log");
     j.prepare = r.prepare;
     jobs.push_back(j);
-    runs.push_back({{"name", r.name}, {"program", r.program}, {"scene", scene.string()},
+    runs.push_back({{"name", r.name},
+                    {"program", r.program},
+                    {"scene", scene.string()},
                     {"log", j.log.string()}});
   }
   if (!jobs.empty()) {
@@ -498,7 +512,8 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
     }
   }
   json results = plan.finish ? plan.finish(store) : json::object();
-  for (const auto& name : plan.in_process_outputs) runs.push_back({{"name", name}, {"program", "in-process"}});
+  for (const auto& name : plan.in_process_outputs)
+    runs.push_back({{"name", name}, {"program", "in-process"}});
   json record = {{"stage", stage},
                  {"status", "complete"},
                  {"hash", hash},
@@ -530,8 +545,10 @@ json Driver::run() {
       if (r.is_null()) {
         if (!needed_by.empty())
           params_.fail("pipeline.stages",
-                       "stage " + needed_by + " needs " + stage + ", which is not listed and has "
-                       "no complete outputs in " + out_.string(),
+                       "stage " + needed_by + " needs " + stage +
+                           ", which is not listed and has "
+                           "no complete outputs in " +
+                           out_.string(),
                        "list " + stage + " too, or run it into this --out first");
         continue;
       }
@@ -553,7 +570,8 @@ json Driver::run() {
       say(stage + ": inputs unchanged (hash " + hash + "), reusing " + store.dir().string());
       record["reused"] = true;
     } else {
-      say(stage + ": running " + std::to_string(p.runs.size()) + " run(s) (inputs hash " + hash + ")");
+      say(stage + ": running " + std::to_string(p.runs.size()) + " run(s) (inputs hash " + hash +
+          ")");
       record = execute(stage, p, hash);
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f s", record["wall_time_s"].get<double>());

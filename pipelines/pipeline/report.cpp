@@ -99,18 +99,21 @@ json write_report(const ReportInputs& in, const fs::path& dir) {
   }
   // The data behind each picture, by interface kind.
   for (const char* k : {"narrow", "wide"}) {
-    json f = {{"phase_map_png", existing(o / "structure" / k / "phase_map.png")},
-              {"rve_map_png", existing(o / "structure" / (std::string(k) + "_rve") / "phase_map.png")},
-              {"fields_csv", existing(o / "compare" / k / "fields.csv")},
-              {"mca_series_csv", existing(o / "mca" / ("bending_" + std::string(k)) / "series.csv")},
-              {"mca_stress_png",
-               first_matching(o / "mca" / ("bending_" + std::string(k)), "stress_intensity_")},
-              {"fe_load_curve_csv", existing(o / "fe" / ("bending_" + std::string(k)) / "load_curve.csv")},
-              {"mca_stiffness_series_csv",
-               existing(o / "mca" / ("stiffness_" + std::string(k)) / "series.csv")},
-              {"fe_beam_load_curve_csv", existing(o / "fe" / ("beam_" + std::string(k)) / "load_curve.csv")},
-              {"mca_rve_series_csv", existing(o / "mca" / ("rve_" + std::string(k)) / "series.csv")},
-              {"fe_rve_curve_csv", existing(o / "fe" / ("rve_" + std::string(k)) / "rve_curve.csv")}};
+    json f = {
+        {"phase_map_png", existing(o / "structure" / k / "phase_map.png")},
+        {"rve_map_png", existing(o / "structure" / (std::string(k) + "_rve") / "phase_map.png")},
+        {"fields_csv", existing(o / "compare" / k / "fields.csv")},
+        {"mca_series_csv", existing(o / "mca" / ("bending_" + std::string(k)) / "series.csv")},
+        {"mca_stress_png",
+         first_matching(o / "mca" / ("bending_" + std::string(k)), "stress_intensity_")},
+        {"fe_load_curve_csv",
+         existing(o / "fe" / ("bending_" + std::string(k)) / "load_curve.csv")},
+        {"mca_stiffness_series_csv",
+         existing(o / "mca" / ("stiffness_" + std::string(k)) / "series.csv")},
+        {"fe_beam_load_curve_csv",
+         existing(o / "fe" / ("beam_" + std::string(k)) / "load_curve.csv")},
+        {"mca_rve_series_csv", existing(o / "mca" / ("rve_" + std::string(k)) / "series.csv")},
+        {"fe_rve_curve_csv", existing(o / "fe" / ("rve_" + std::string(k)) / "rve_curve.csv")}};
     bool any = false;
     for (const auto& [key, v] : f.items()) any |= !v.is_null();
     if (any) files[k] = f;
@@ -141,8 +144,10 @@ json write_report(const ReportInputs& in, const fs::path& dir) {
       {"scene_resolved_ini", in.params->to_ini()},
       {"inputs", in.params->to_json()},
       {"stages", stages},
-      {"materials", in.records.contains("mixture") ? in.records["mixture"]["results"] : json(nullptr)},
-      {"structure", in.records.contains("structure") ? in.records["structure"]["results"] : json(nullptr)},
+      {"materials",
+       in.records.contains("mixture") ? in.records["mixture"]["results"] : json(nullptr)},
+      {"structure",
+       in.records.contains("structure") ? in.records["structure"]["results"] : json(nullptr)},
       {"runs", runs},
       {"comparison", comparison},
       {"checks", comparison.is_null() ? json::array() : comparison.value("checks", json::array())},
@@ -155,7 +160,8 @@ json write_report(const ReportInputs& in, const fs::path& dir) {
       study::run_plot_script(kScript, {report_json.string(), out.staging_dir().string()});
   const bool html = fs::exists(out.staging_dir() / "report.html");
   if (!html)
-    throw std::runtime_error("report: " + (made.note.empty() ? std::string("no report.html") : made.note));
+    throw std::runtime_error("report: " +
+                             (made.note.empty() ? std::string("no report.html") : made.note));
   json results = {{"report_html", (dir / "report.html").string()},
                   {"report_json", (dir / "report.json").string()},
                   {"plots", made.made},

@@ -14,9 +14,9 @@
 namespace cermet::pipeline {
 
 struct ReportInputs {
-  std::filesystem::path out_dir;          ///< the pipeline's --out
-  const io::Parameters* params = nullptr;  ///< the pipeline's scene
-  nlohmann::json records;                 ///< stage → its stage.json record so far
+  std::filesystem::path out_dir;               ///< the pipeline's --out
+  const io::Parameters* params = nullptr;      ///< the pipeline's scene
+  nlohmann::json records;                      ///< stage → its stage.json record so far
   std::optional<std::filesystem::path> sweep;  ///< a cermet-study sweep folder (Fig. 6)
 };
 

@@ -45,7 +45,8 @@ std::string program_scene(const io::Parameters& params, const io::ParameterSchem
   for (const auto& [key, value] : parse_lines(params.canonical({})))
     if (program.find(key)) values[key] = value;
   for (const auto& [key, value] : overrides) {
-    if (!program.find(key)) throw std::logic_error("program_scene: override of undeclared key " + key);
+    if (!program.find(key))
+      throw std::logic_error("program_scene: override of undeclared key " + key);
     if (value)
       values[key] = *value;
     else
@@ -89,7 +90,8 @@ std::string scene_hash(const std::string& scene_text, const io::ParameterSchema&
     if (!own.empty() && name.compare(0, own.size(), own) == 0) continue;
     std::ifstream file(name, std::ios::binary);
     if (!file) continue;  // the program reports a missing file; the name is in the text already
-    const std::string content((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::string content((std::istreambuf_iterator<char>(file)),
+                              std::istreambuf_iterator<char>());
     h = fnv1a(content, h);
   }
   return hex(h);

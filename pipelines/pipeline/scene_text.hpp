@@ -2,7 +2,8 @@
 // The scene of one run, cut out of the pipeline's scene: every key the run's program declares,
 // with the pipeline's resolved value, then the stage's overrides (the phase map the structure
 // stage made, the problem an FE run solves, ...). The text is written beside the run's outputs
-// (scene.ini: `cermet-mca --scene scene.ini` repeats the run) and is what its input hash is made of.
+// (scene.ini: `cermet-mca --scene scene.ini` repeats the run) and is what its input hash is made
+// of.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -16,8 +17,8 @@ namespace cermet::pipeline {
 using Overrides = std::map<std::string, std::optional<std::string>>;
 
 /// Sectioned INI text of the keys of `program` resolved by `params` (given or default), with
-/// `overrides` replacing, adding or removing values. An override of a key `program` does not declare is a
-/// programming error (std::logic_error): the program would reject the scene.
+/// `overrides` replacing, adding or removing values. An override of a key `program` does not
+/// declare is a programming error (std::logic_error): the program would reject the scene.
 std::string program_scene(const io::Parameters& params, const io::ParameterSchema& program,
                           const Overrides& overrides, const std::string& header_comment);
 

@@ -40,21 +40,20 @@ nlohmann::json StageStore::reusable(const std::string& hash) const {
 void StageStore::reset() const {
   std::error_code ec;
   if (fs::exists(dir_)) {
-    if (!fs::exists(dir_ / kMarker) && !fs::exists(dir_ / "stage.json") &&
-        !fs::is_empty(dir_, ec))
-      throw io::InputError(io::input_message(
-          dir_.string(), "--out", "exists and was not made by cermet-pipeline",
-          "an --out folder whose stage folders cermet-pipeline made (or none)"));
+    if (!fs::exists(dir_ / kMarker) && !fs::exists(dir_ / "stage.json") && !fs::is_empty(dir_, ec))
+      throw io::InputError(
+          io::input_message(dir_.string(), "--out", "exists and was not made by cermet-pipeline",
+                            "an --out folder whose stage folders cermet-pipeline made (or none)"));
     fs::remove(dir_ / "stage.json", ec);
     fs::remove_all(dir_, ec);
     if (ec)
-      throw io::InputError(io::input_message(dir_.string(), "--out", "cannot be emptied: " + ec.message(),
-                                             "a writable folder"));
+      throw io::InputError(io::input_message(
+          dir_.string(), "--out", "cannot be emptied: " + ec.message(), "a writable folder"));
   }
   fs::create_directories(dir_, ec);
   if (ec)
-    throw io::InputError(io::input_message(dir_.string(), "--out", "cannot be created: " + ec.message(),
-                                           "a writable folder"));
+    throw io::InputError(io::input_message(
+        dir_.string(), "--out", "cannot be created: " + ec.message(), "a writable folder"));
   std::ofstream(dir_ / kMarker) << "made by cermet-pipeline; emptied when the stage reruns\n";
 }
 

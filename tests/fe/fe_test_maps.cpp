@@ -1,7 +1,7 @@
 // Writes the small phase maps and the point list of the cermet-fe CLI and MPI tests into DIR:
 //   discs_130x24.h5  the 130 x 24 um specimen at 1 um pixels with eight TiC discs (r = 3 um)
-//   disc_narrow.h5   a 4 x 4 um window (0.2 um pixels) with one TiC disc, r = 1 um, narrow interface
-//   disc_wide.h5     the same disc with a 0.8 um linear transition zone (paper Fig. 4)
+//   disc_narrow.h5   a 4 x 4 um window (0.2 um pixels) with one TiC disc, r = 1 um, narrow
+//   interface disc_wide.h5     the same disc with a 0.8 um linear transition zone (paper Fig. 4)
 //   points.csv       automaton-centre-like points (hexagonal, 2 um) over the specimen
 #include <cstdio>
 #include <filesystem>

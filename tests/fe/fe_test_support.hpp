@@ -41,8 +41,9 @@ inline std::string material_file(const std::string& name, double E_GPa, double n
   std::ofstream out(path);
   out << "[material]\nname = " << name << "\nE_GPa = " << E_GPa << "\npoisson_ratio = " << nu
       << "\ndensity_kg_per_m3 = 8400\nyield_stress_MPa = " << yield_MPa
-      << "\ntangent_modulus_GPa = " << Et_GPa << "\nultimate_strain = 0.25\ntensile_strength_MPa = "
-      << tensile_MPa << "\nstrength_ratio = 3\n";
+      << "\ntangent_modulus_GPa = " << Et_GPa
+      << "\nultimate_strain = 0.25\ntensile_strength_MPa = " << tensile_MPa
+      << "\nstrength_ratio = 3\n";
   return path.string();
 }
 

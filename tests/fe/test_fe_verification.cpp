@@ -34,9 +34,9 @@ mixture::PhaseMap one_disc(int n, double pixel_m, double radius_m, double interf
 // on the cylinders stay where the beam theory puts the supports (at 3.5° they move inward by
 // R·θ ≈ 0.2 um, which alone shortens the span by 0.4 % and lowers δ by 1.1 %).
 TEST(FeBending, HomogeneousElasticBeamMatchesTimoshenkoAndBeamTheory) {
-  const auto j = run({"specimen.height_um=12", "fe.homogeneous_pixel_um=1",
-                      "effects.plasticity=false", "bending.comparison_angle_deg=0.05",
-                      "fe.load_steps=1", "fe.output_fields=false"});
+  const auto j =
+      run({"specimen.height_um=12", "fe.homogeneous_pixel_um=1", "effects.plasticity=false",
+           "bending.comparison_angle_deg=0.05", "fe.load_steps=1", "fe.output_fields=false"});
   const auto& b = j.at("bending").at("beam_theory");
   const double deflection = b.at("deflection_ratio_fe_to_timoshenko");
   const double stress = b.at("quarter_span_stress_ratio_fe_to_beam");
@@ -46,7 +46,8 @@ TEST(FeBending, HomogeneousElasticBeamMatchesTimoshenkoAndBeamTheory) {
   EXPECT_NEAR(stress, 1.0, 0.01);      // issue 5: within 1 %, L/4 away from load and supports
   // Equilibrium of the contact forces: the supports carry the mandrel force (round-off).
   EXPECT_NEAR(get(j, "/bending/final/support_reaction_N_per_m"),
-              get(j, "/bending/final/force_N_per_m"), 1e-6 * get(j, "/bending/final/force_N_per_m"));
+              get(j, "/bending/final/force_N_per_m"),
+              1e-6 * get(j, "/bending/final/force_N_per_m"));
 }
 
 // Problem A: a random two-phase map's effective 2D bulk modulus between the 2D Hashin–Shtrikman
@@ -74,9 +75,9 @@ TEST(FeRve, RandomTwoPhaseBulkModulusIsWithinHashinShtrikman) {
 // ~1e-12, so 1e-8 (issue 5) is far from round-off and far from any modelling error.
 TEST(FeRve, HomogeneousWindowReproducesTheResponseFunction) {
   const auto map = fe::homogeneous_map(8, 8, 0.5e-6, Phase::Binder);
-  const auto j = run({"fe.problem=rve", "rve.max_strain=0.02", "fe.load_steps=20",
-                      "fe.output_fields=false"},
-                     &map);
+  const auto j =
+      run({"fe.problem=rve", "rve.max_strain=0.02", "fe.load_steps=20", "fe.output_fields=false"},
+          &map);
   const auto& u = j.at("rve").at("main").at("uniaxial");
   const double error = u.at("response_function_max_rel_error");
   std::printf("max relative deviation from the response function: %.3e\n", error);
@@ -136,8 +137,9 @@ TEST(FeRefinement, StressIntensityAwayFromInterfacesConverges) {
   }
   const double d1 = std::abs(s[1] - s[0]), d2 = std::abs(s[2] - s[1]), d3 = std::abs(s[3] - s[2]);
   const double order = std::log2(d2 / d3);
-  std::printf("sigma_int = %.6f %.6f %.6f %.6f MPa; differences %.3e %.3e %.3e; observed order %.2f\n",
-              s[0], s[1], s[2], s[3], d1, d2, d3, order);
+  std::printf(
+      "sigma_int = %.6f %.6f %.6f %.6f MPa; differences %.3e %.3e %.3e; observed order %.2f\n",
+      s[0], s[1], s[2], s[3], d1, d2, d3, order);
   RecordProperty("observed_order", std::to_string(order));
   EXPECT_LT(d3, d2);
   EXPECT_LT(d2, d1);
@@ -149,16 +151,17 @@ TEST(FeRefinement, StressIntensityAwayFromInterfacesConverges) {
 // only Q2 elements lock there: on the coarse mesh their RVE stress and hardening slope come out
 // too stiff (measured: +2.2 % and +8.2 % against the refined B-bar value). The B-bar (Q2/P1)
 // dilatation does not: one cell per pixel is within 0.5 % (stress) and 2 % (slope) of two-by-two
-// cells per pixel (measured 0.2 % and 0.6 %; four-by-four moves the reference by 0.1 %/0.3 %). (Pure bending would not show it: its dilatation is linear in a cell, which the
-// P1 projection leaves unchanged.)
+// cells per pixel (measured 0.2 % and 0.6 %; four-by-four moves the reference by 0.1 %/0.3 %).
+// (Pure bending would not show it: its dilatation is linear in a cell, which the P1 projection
+// leaves unchanged.)
 TEST(FeHardCases, NearlyIncompressibleBinderDoesNotLock) {
   const std::string binder = fe_test::material_file("nicr_nu0499", 210, 0.499, 350, 2);
   const auto map = one_disc(20, 0.2e-6, 1.0e-6);
   const auto curve = [&](const std::string& dilatation, int refinement) {
-    const auto j = run({"materials.binder=" + binder, "fe.problem=rve", "specimen.plane=plane_strain",
-                        "fe.dilatation=" + dilatation, "fe.refinement=" + std::to_string(refinement),
-                        "rve.max_strain=0.02", "fe.load_steps=8", "rve.elastic_stiffness=false",
-                        "fe.output_fields=false"},
+    const auto j = run({"materials.binder=" + binder, "fe.problem=rve",
+                        "specimen.plane=plane_strain", "fe.dilatation=" + dilatation,
+                        "fe.refinement=" + std::to_string(refinement), "rve.max_strain=0.02",
+                        "fe.load_steps=8", "rve.elastic_stiffness=false", "fe.output_fields=false"},
                        &map);
     EXPECT_EQ(j.at("rve").at("main").at("timings").at("cutbacks").get<int>(), 0);
     return std::pair<double, double>(get(j, "/rve/main/uniaxial/final_stress_MPa"),
@@ -168,11 +171,12 @@ TEST(FeHardCases, NearlyIncompressibleBinderDoesNotLock) {
   const auto bbar = curve("bbar", 0);
   const auto standard = curve("standard", 0);
   const auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
-  std::printf("nu = 0.499: final stress / hardening slope, refined B-bar %.2f MPa / %.3f GPa; "
-              "coarse B-bar %+.2f %% / %+.2f %%; coarse standard Q2 %+.2f %% / %+.2f %%\n",
-              reference.first, reference.second, 100 * (bbar.first / reference.first - 1),
-              100 * (bbar.second / reference.second - 1), 100 * (standard.first / reference.first - 1),
-              100 * (standard.second / reference.second - 1));
+  std::printf(
+      "nu = 0.499: final stress / hardening slope, refined B-bar %.2f MPa / %.3f GPa; "
+      "coarse B-bar %+.2f %% / %+.2f %%; coarse standard Q2 %+.2f %% / %+.2f %%\n",
+      reference.first, reference.second, 100 * (bbar.first / reference.first - 1),
+      100 * (bbar.second / reference.second - 1), 100 * (standard.first / reference.first - 1),
+      100 * (standard.second / reference.second - 1));
   EXPECT_LT(rel(bbar.first, reference.first), 0.005);
   EXPECT_LT(rel(bbar.second, reference.second), 0.02);
   EXPECT_GT(rel(standard.second, reference.second), 2 * rel(bbar.second, reference.second));
@@ -183,9 +187,9 @@ TEST(FeHardCases, NearlyIncompressibleBinderDoesNotLock) {
 // ν ≈ 0.3; at ν → 0.5 it is ~1 % off).
 TEST(FeHardCases, NearlyIncompressibleBinderInBending) {
   const std::string binder = fe_test::material_file("nicr_nu0499", 210, 0.499, 350, 2);
-  const std::vector<std::string> beam = {"materials.binder=" + binder, "specimen.plane=plane_strain",
-                                         "specimen.height_um=12", "fe.homogeneous_pixel_um=1",
-                                         "fe.output_fields=false"};
+  const std::vector<std::string> beam = {"materials.binder=" + binder,
+                                         "specimen.plane=plane_strain", "specimen.height_um=12",
+                                         "fe.homogeneous_pixel_um=1", "fe.output_fields=false"};
   auto elastic = beam, plastic = beam;
   elastic.insert(elastic.end(), {"effects.plasticity=false", "bending.comparison_angle_deg=0.05",
                                  "fe.load_steps=1"});
@@ -210,10 +214,11 @@ TEST(FeHardCases, StiffnessContrastHundredToOne) {
   const auto& e = j.at("rve").at("main").at("effective_stiffness");
   const double K = e.at("bulk_modulus_2d_GPa").at("stress_controlled");
   const double K2 = e.at("bulk_modulus_2d_GPa").at("strain_controlled");
-  std::printf("contrast 100: K_HS- = %.3f <= %.3f, %.3f <= K_HS+ = %.3f GPa; linear iterations %d\n",
-              e.at("hashin_shtrikman_GPa").at("bulk_lower").get<double>(), K, K2,
-              e.at("hashin_shtrikman_GPa").at("bulk_upper").get<double>(),
-              j.at("rve").at("main").at("timings").at("linear_iterations").get<int>());
+  std::printf(
+      "contrast 100: K_HS- = %.3f <= %.3f, %.3f <= K_HS+ = %.3f GPa; linear iterations %d\n",
+      e.at("hashin_shtrikman_GPa").at("bulk_lower").get<double>(), K, K2,
+      e.at("hashin_shtrikman_GPa").at("bulk_upper").get<double>(),
+      j.at("rve").at("main").at("timings").at("linear_iterations").get<int>());
   EXPECT_TRUE(e.at("bulk_within_bounds").get<bool>());
   EXPECT_EQ(j.at("rve").at("main").at("timings").at("cutbacks").get<int>(), 0);
 }
