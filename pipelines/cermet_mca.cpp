@@ -24,7 +24,7 @@ namespace {
 using namespace cermet;
 namespace po = boost::program_options;
 
-int bench(const cli::CommonOptions& opts, const io::Parameters& p, long steps) {
+int bench(const cli::CommonOptions& opts, const io::Parameters& p, long steps, std::size_t chunk) {
   const scene::Specimen specimen = scene::read_specimen(p);
   const mixture::MaterialLaw law = mixture::read_material_law(p);
   const mca::RunConfig cfg = mca::read_mca_parameters(p);
@@ -40,6 +40,7 @@ int bench(const cli::CommonOptions& opts, const io::Parameters& p, long steps) {
     mca::SolverSettings st = cfg.solver;
     st.effects.plasticity = st.effects.fracture = st.effects.contact = full;
     st.threads = opts.threads;
+    st.min_chunk_automata = chunk;
     scenario->setup(model, st);
     mca::Solver solver(model, st);
     solver.run_steps(steps);
@@ -67,10 +68,15 @@ int bench(const cli::CommonOptions& opts, const io::Parameters& p, long steps) {
 }
 
 int run(const cli::CommonOptions& opts, const io::Parameters& p, const po::variables_map& vm) {
-  if (vm.count("bench")) return bench(opts, p, vm["bench-steps"].as<long>());
+  const long chunk = vm["sweep-chunk"].as<long>();
+  if (chunk < 1)
+    throw io::InputError(io::input_message("command line", "--sweep-chunk",
+                                           std::to_string(chunk) + " is not positive", ">= 1"));
+  if (vm.count("bench")) return bench(opts, p, vm["bench-steps"].as<long>(), std::size_t(chunk));
   mca::RunOptions ro;
   ro.quiet = opts.quiet;
   ro.threads = opts.threads;
+  ro.sweep_chunk_automata = std::size_t(chunk);
   mca::run_scene(p, opts.out, ro);
   if (!opts.quiet)
     std::fprintf(stderr, "cermet-mca: wrote %s\n", (opts.out / "summary.json").c_str());
@@ -93,7 +99,10 @@ int main(int argc, char** argv) {
   program.declare = mca::declare_scene_parameters;
   program.extra_options = [](po::options_description& d) {
     d.add_options()("bench", "measure automaton-steps per second (elastic and full physics)")(
-        "bench-steps", po::value<long>()->default_value(1000), "steps per --bench case");
+        "bench-steps", po::value<long>()->default_value(1000), "steps per --bench case")(
+        "sweep-chunk", po::value<long>()->default_value(512),
+        "automata per chunk of the fused time-step sweep, at least (speed only: results do not "
+        "depend on it)");
   };
   program.body = run;
   return cli::run_program(program, argc, argv);

@@ -6,6 +6,12 @@ cermet_add_gtest(test_mca_physics
   # OpenMP waits would fight over the two cores (measured 149 s instead of 9 s when loaded).
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
+cermet_add_gtest(test_mca_wavefront
+  SOURCES test_wavefront.cpp
+  LIBS cermet_mca
+  LABELS unit mca
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
 cermet_add_gtest(test_mca_cli
   SOURCES test_mca_cli.cpp
   LIBS nlohmann_json::nlohmann_json

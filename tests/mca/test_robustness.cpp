@@ -16,13 +16,14 @@ namespace {
 
 /// A TiC block pulled apart by its grips at `speed`: shatters (many broken bonds, fragments).
 Model shattered_block(double speed, long steps, int threads, double d = 0.3e-6,
-                      double width = 12e-6, double height = 6e-6) {
+                      double width = 12e-6, double height = 6e-6, std::size_t chunk = 512) {
   const mx::Material tic = test_support::tic();
   Model m = test_support::block(width, height, d, test_support::law_of(test_support::nicr(), tic),
                                 PlaneModel::PlaneStress, true);
   attach_uniaxial_grips(m, {d, speed, true});
   SolverSettings st;
   st.threads = threads;
+  st.min_chunk_automata = chunk;
   Solver s(m, st);
   s.run_steps(steps);
   return m;
@@ -165,19 +166,42 @@ TEST(Effects, FractureOffPlasticityOnHardensPastTheUltimateStrain) {
   for (std::size_t k = 0; k < m.pairs.size(); ++k) EXPECT_EQ(m.pairs.state[k], 0);
 }
 
-TEST(Threads, SameResultsOnOneAndTwoThreads) {
-  // 8 280 automata: above the 4 096-element threshold where the kernels split across threads.
-  const Model one = shattered_block(10.0, 1500, 1, 0.1e-6);
-  const Model two = shattered_block(10.0, 1500, 2, 0.1e-6);
+void expect_same_state(const Model& one, const Model& two) {
   ASSERT_EQ(one.automata.size(), two.automata.size());
-  ASSERT_GT(one.automata.size(), 8000u);
-  // Bitwise: every automaton is computed by one thread from its own data, gathered in a fixed
-  // order, so there is no reduction whose order depends on the thread count.
   EXPECT_EQ(one.automata.ux, two.automata.ux);
   EXPECT_EQ(one.automata.vy, two.automata.vy);
   EXPECT_EQ(one.automata.sxx, two.automata.sxx);
+  EXPECT_EQ(one.automata.eq_plastic_strain, two.automata.eq_plastic_strain);
   EXPECT_EQ(one.pairs.state, two.pairs.state);
   EXPECT_EQ(one.pairs.sigma, two.pairs.sigma);
+}
+
+TEST(Threads, SameResultsOnOneTwoAndThreeThreads) {
+  // 8 280 automata, rows of 121: chunks of 128 automata give 65 chunks, enough for the fused
+  // sweep to split across two and three threads (8 chunks per range at least).
+  const Model one = shattered_block(10.0, 1500, 1, 0.1e-6, 12e-6, 6e-6, 128);
+  const Model two = shattered_block(10.0, 1500, 2, 0.1e-6, 12e-6, 6e-6, 128);
+  const Model three = shattered_block(10.0, 1500, 3, 0.1e-6, 12e-6, 6e-6, 128);
+  ASSERT_GT(one.automata.size(), 8000u);
+  // Bitwise: every automaton and pair is computed by one thread from its own data, gathered in a
+  // fixed order, so there is no reduction whose order depends on the thread count.
+  expect_same_state(one, two);
+  expect_same_state(one, three);
+}
+
+TEST(Threads, FusedSweepEqualsStageByStage) {
+  // One chunk for all automata runs each stage over the whole model before the next, as an
+  // unfused step would; chunks of 48 automata (rows of 41) interleave the stages
+  // (wavefront.hpp). The solver is compiled scalar, so each value is the same arithmetic either
+  // way: bitwise equal, through fracture, contacts and fragments — and on two threads.
+  const Model fused = shattered_block(10.0, 6000, 1, 0.3e-6, 12e-6, 6e-6, 48);
+  const Model staged = shattered_block(10.0, 6000, 1, 0.3e-6, 12e-6, 6e-6, 1u << 30);
+  const Model two = shattered_block(10.0, 6000, 2, 0.3e-6, 12e-6, 6e-6, 48);
+  long broken = 0;
+  for (auto s : fused.pairs.state) broken += s != 0;
+  EXPECT_GT(broken, 100);
+  expect_same_state(fused, staged);
+  expect_same_state(fused, two);
 }
 
 }  // namespace

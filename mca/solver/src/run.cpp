@@ -41,6 +41,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   const auto wall_start = std::chrono::steady_clock::now();
   SolverSettings settings = config.solver;
   settings.threads = opt.threads;
+  settings.min_chunk_automata = opt.sweep_chunk_automata;
   scenario.setup(model, settings);
   Solver solver(model, settings);
   scenario.start(solver);

@@ -3,6 +3,7 @@
 // Comput. Mech. (2015), with the corrections physics.md records (D = 3ν/(1+ν); σ_mean increments
 // from the current step's side strains, option (b) — the lagged form is unconditionally unstable).
 #include "cermet/mca/solver.hpp"
+#include "cermet/mca/wavefront.hpp"
 
 #include <omp.h>
 
@@ -19,9 +20,9 @@
 namespace cermet::mca {
 
 const char* to_string(Phase p) {
-  static const char* names[] = {"drift",    "kinematics",  "mean stress", "pair update",
-                                "automata", "bond forces", "contacts",    "rigid bodies",
-                                "gather",   "kick",        "fracture"};
+  static const char* names[] = {"drift",       "kinematics",  "mean stress", "pair update",
+                                "automata",    "bond forces", "contacts",    "rigid bodies",
+                                "gather+kick", "grips",       "fracture"};
   return names[int(p)];
 }
 
@@ -63,13 +64,11 @@ class PhaseTimer {
 }  // namespace
 
 /// Fixed six-slot view of the automata's lattice pairs (the CSR padded to six entries, side 0 =
-/// empty): the gather loops over automata then have a constant trip count and vectorise across
-/// automata; the sum over an automaton's slots keeps the CSR order, so results are unchanged.
+/// empty): the gather loops over automata have a constant, unrolled trip count and no loop over
+/// a CSR range; the sum over an automaton's slots keeps the CSR order, so results are unchanged.
 struct SixSlots {
   std::vector<std::uint32_t> pair;  ///< 6 per automaton
-  /// 0 none, 1 the automaton is the pair's i, 2 its j — stored as double so that the selects in
-  /// the vectorised loops have the width of the data they choose between.
-  std::vector<double> side;
+  std::vector<std::uint8_t> side;   ///< 0 none, 1 the automaton is the pair's i, 2 its j
 };
 
 namespace {
@@ -80,7 +79,7 @@ namespace {
 void averaged_stress(AutomatonArrays& a, const PairArrays& p, const SixSlots& six, std::size_t b,
                      std::size_t e, double face_over_area) {
   const std::uint32_t* __restrict sp = six.pair.data();
-  const double* __restrict ss = six.side.data();
+  const std::uint8_t* __restrict ss = six.side.data();
   const std::uint8_t* __restrict state = p.state.data();
   const double* __restrict qi = p.q_i.data();
   const double* __restrict qj = p.q_j.data();
@@ -97,12 +96,12 @@ void averaged_stress(AutomatonArrays& a, const PairArrays& p, const SixSlots& si
 #pragma GCC unroll 6
     for (int s = 0; s < 6; ++s) {
       const std::uint32_t k = sp[6 * i + s];
-      const double side = ss[6 * i + s];
+      const int side = ss[6 * i + s];
       // Faces that carry force count: linked ones, and unlinked ones in contact (an open crack
       // face carries nothing).
       const bool carries =
-          side != 0.0 && (state[k] == std::uint8_t(PairState::Linked) || sigma[k] != 0.0);
-      const double q = carries ? (side == 2.0 ? qj[k] : qi[k]) : 0.0;
+          side != 0 && (state[k] == std::uint8_t(PairState::Linked) || sigma[k] != 0.0);
+      const double q = carries ? (side == 2 ? qj[k] : qi[k]) : 0.0;
       const double nx = pnx[k], ny = pny[k], sg = sigma[k], tu = tau[k];
       // traction σ·n + τ·t with t = (−n_y, n_x)
       const double tx = sg * nx - tu * ny, ty = sg * ny + tu * nx;
@@ -223,7 +222,29 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
   ext_torque_.assign(n, 0.0);
   ux_at_rebuild_.assign(n, 0.0);
   uy_at_rebuild_.assign(n, 0.0);
-  thread_breaks_.resize(std::size_t(std::max(1, settings_.threads)));
+  // Chunks of the fused sweep: at least the largest id distance of a pair (wavefront.hpp), so
+  // that a pair's automata lie in its chunk or the next. The chunk size does not depend on the
+  // thread count (results must not either).
+  const PairArrays& pairs = model_.pairs;
+  std::size_t reach = 1;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (pairs.j[k] <= pairs.i[k] || (k > 0 && pairs.i[k] < pairs.i[k - 1]))
+      throw std::logic_error("cermet: pairs must be sorted by i with i < j");
+    reach = std::max<std::size_t>(reach, pairs.j[k] - pairs.i[k]);
+  }
+  chunk_size_ = std::max(reach, std::max<std::size_t>(1, settings_.min_chunk_automata));
+  chunk_count_ = std::max<std::size_t>(1, (n + chunk_size_ - 1) / chunk_size_);
+  pair_chunk_begin_.assign(chunk_count_ + 1, pairs.size());
+  for (std::size_t ch = 0, k = 0; ch < chunk_count_; ++ch) {
+    while (k < pairs.size() && pairs.i[k] < ch * chunk_size_) ++k;
+    pair_chunk_begin_[ch] = k;
+  }
+  chunk_breaks_.resize(chunk_count_);
+  chunk_move2_.assign(chunk_count_, 0.0);
+  wavefront_ = std::make_unique<Wavefront>(
+      std::vector<StageKind>{StageKind::Automaton, StageKind::Pair, StageKind::Automaton,
+                             StageKind::Pair, StageKind::Automaton, StageKind::Pair});
+  stage_s_.assign(std::size_t(std::max(1, settings_.threads)) * wavefront_->stage_count(), 0.0);
   auto& a = model_.automata;
   const double face_over_area = model_.geometry().contact_length_m() / model_.geometry().area_m2();
   for (std::size_t i = 0; i < n; ++i) {
@@ -236,14 +257,14 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
   }
   six_ = std::make_unique<SixSlots>();
   six_->pair.assign(6 * n, 0);
-  six_->side.assign(6 * n, 0.0);
+  six_->side.assign(6 * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (a.slot_begin[i + 1] - a.slot_begin[i] > 6)
       throw std::logic_error("cermet: a lattice automaton with more than six pairs");
     int s = 0;
     for (std::uint32_t sl = a.slot_begin[i]; sl < a.slot_begin[i + 1]; ++sl, ++s) {
       six_->pair[6 * i + s] = a.slots[sl] & kSlotIndexMask;
-      six_->side[6 * i + s] = (a.slots[sl] & kSlotIsJ) ? 2.0 : 1.0;
+      six_->side[6 * i + s] = (a.slots[sl] & kSlotIsJ) ? 2 : 1;
     }
   }
   grip_fx_.assign(prescribed_.size(), 0.0);
@@ -283,7 +304,7 @@ void Solver::step_impl() {
   AutomatonArrays& a = m.automata;
   PairArrays& p = m.pairs;
   const std::vector<KernelMaterial>& mat = m.materials;
-  const std::size_t n = a.size(), np = p.size();
+  const std::size_t n = a.size();
   const double dt = dt_, half_dt = 0.5 * dt_;
   const int threads = settings_.threads;
   const double S = m.geometry().contact_length_m();
@@ -292,6 +313,13 @@ void Solver::step_impl() {
   const Effects& eff = settings_.effects;
   const double damp = eff.damping ? std::exp(-settings_.damping_per_s * half_dt) : 1.0;
   const double mu = eff.friction ? settings_.friction_coefficient : 0.0;
+  const std::size_t C = chunk_size_;
+  const auto chunk_automata = [&](std::size_t c) {
+    return std::pair{c * C, std::min(n, (c + 1) * C)};
+  };
+  const auto chunk_pairs = [&](std::size_t c) {
+    return std::pair{pair_chunk_begin_[c], pair_chunk_begin_[c + 1]};
+  };
   const double lf_mid = [&] {
     const double t_old = time_s_;
     time_s_ += half_dt;
@@ -300,38 +328,12 @@ void Solver::step_impl() {
     return v;
   }();
 
-  // -- drift: half kick with last step's forces, then move --------------------------------------
+  // Neighbour lists are rebuilt when something moved more than half the skin since the last
+  // build: the drift stage keeps the largest move of each chunk.
+  ContactArrays& ct = m.contacts;
+  const bool track_moves = eff.contact || !m.cylinders.empty();
   {
     PhaseTimer timer(phase_s_[int(Phase::Drift)]);
-    parallel_blocks(n, threads, [&](std::size_t b, std::size_t e, int) {
-      for (std::size_t i = b; i < e; ++i) {
-        const std::uint8_t mo = a.motion[i];
-        double vx = (mo & kPrescribedX) ? a.prescribed_vx[i] * lf_mid
-                                        : a.vx[i] + half_dt * a.fx[i] * a.inv_mass[i];
-        double vy = (mo & kPrescribedY) ? a.prescribed_vy[i] * lf_mid
-                                        : a.vy[i] + half_dt * a.fy[i] * a.inv_mass[i];
-        double w = 0;
-        if constexpr (Flags::rotation)
-          if (!(mo & kFixedSpin)) w = a.omega[i] + half_dt * a.torque[i] * a.inv_inertia[i];
-        if (eff.damping) {
-          const double ke0 = vx * vx + vy * vy;
-          if (!(mo & kPrescribedX)) vx *= damp;
-          if (!(mo & kPrescribedY)) vy *= damp;
-          a.damping_work[i] += 0.5 * a.mass[i] * (ke0 - vx * vx - vy * vy);
-        }
-        a.vx[i] = vx;
-        a.vy[i] = vy;
-        a.omega[i] = w;
-        a.dx_step[i] = vx * dt;
-        a.dy_step[i] = vy * dt;
-        a.ux[i] += a.dx_step[i];
-        a.uy[i] += a.dy_step[i];
-        if constexpr (Flags::rotation) {
-          a.dtheta_step[i] = w * dt;
-          a.theta[i] += a.dtheta_step[i];
-        }
-      }
-    });
     double fastest_cylinder_move = 0;
     for (auto& c : m.cylinders) {
       c.centre_x_m += c.velocity_x_m_per_s * lf_mid * dt;
@@ -343,308 +345,357 @@ void Solver::step_impl() {
     cylinder_travel_since_rebuild_ += fastest_cylinder_move;
   }
 
-  // -- pair kinematics: normal and shear relative displacements, predictor side strains --------
-  // Raw pointers and a branch-free body (the linked test is a factor) so that the loop
-  // vectorises with gathers; see performance-notes.md.
-  {
-    PhaseTimer timer(phase_s_[int(Phase::Kinematics)]);
-    parallel_blocks(np, threads, [&](std::size_t b, std::size_t e, int) {
-      const std::uint32_t* __restrict pi = p.i.data();
-      const std::uint32_t* __restrict pj = p.j.data();
-      const std::uint8_t* __restrict state = p.state.data();
-      const double* __restrict qi = p.q_i.data();
-      const double* __restrict qj = p.q_j.data();
-      const double* __restrict rx = a.ref_x.data();
-      const double* __restrict ry = a.ref_y.data();
-      const double* __restrict ux = a.ux.data();
-      const double* __restrict uy = a.uy.data();
-      const double* __restrict sx = a.dx_step.data();
-      const double* __restrict sy = a.dy_step.data();
-      const double* __restrict st = a.dtheta_step.data();
-      const double* __restrict g = a.shear_Pa.data();
-      double* __restrict nx_out = p.nx.data();
-      double* __restrict ny_out = p.ny.data();
-      double* __restrict dr_out = p.dr.data();
-      double* __restrict dl_out = p.dl.data();
-      double* __restrict dei_out = p.deps_i.data();
-      double* __restrict dej_out = p.deps_j.data();
-#pragma GCC ivdep
-      for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t i = pi[k], j = pj[k];
-        const double ddx = sx[j] - sx[i], ddy = sy[j] - sy[i];
-        const double Dx = (rx[j] - rx[i]) + (ux[j] - ux[i]);
-        const double Dy = (ry[j] - ry[i]) + (uy[j] - uy[i]);
-        const double r_new = std::sqrt(Dx * Dx + Dy * Dy);
-        const double inv_r = 1.0 / r_new;
-        // r_new − r_old free of cancellation: (|D|² − |D − δ|²)/(|D| + |D − δ|), where the old
-        // length of a linked pair is q_i + q_j (kept equal to it step by step).
-        const double dr =
-            (ddx * (2.0 * Dx - ddx) + ddy * (2.0 * Dy - ddy)) / (r_new + qi[k] + qj[k]);
-        const double nx = Dx * inv_r, ny = Dy * inv_r;
-        double dl = -ddx * ny + ddy * nx;  // relative displacement along t = (−n_y, n_x)
-        if constexpr (Flags::rotation) dl -= st[i] * qi[k] + st[j] * qj[k];
-        nx_out[k] = nx;
-        ny_out[k] = ny;
-        dr_out[k] = dr;
-        dl_out[k] = dl;
-        // Predictor: split by shear stiffness alone (equal 2G·Δε on both sides); zero when
-        // unlinked (an unlinked pair adds nothing to the automata's mean stress).
-        const double linked = state[k] == std::uint8_t(PairState::Linked) ? 1.0 : 0.0;
-        const double gi = g[i], gj = g[j];
-        const double w = linked * dr / (qi[k] * gj + qj[k] * gi);
-        dei_out[k] = w * gj;
-        dej_out[k] = w * gi;
+  // -- drift: half kick with last step's forces, then move --------------------------------------
+  const auto stage_drift = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_automata(chunk);
+    for (std::size_t i = b; i < e; ++i) {
+      const std::uint8_t mo = a.motion[i];
+      double vx = (mo & kPrescribedX) ? a.prescribed_vx[i] * lf_mid
+                                      : a.vx[i] + half_dt * a.fx[i] * a.inv_mass[i];
+      double vy = (mo & kPrescribedY) ? a.prescribed_vy[i] * lf_mid
+                                      : a.vy[i] + half_dt * a.fy[i] * a.inv_mass[i];
+      double w = 0;
+      if constexpr (Flags::rotation)
+        if (!(mo & kFixedSpin)) w = a.omega[i] + half_dt * a.torque[i] * a.inv_inertia[i];
+      if (eff.damping) {
+        const double ke0 = vx * vx + vy * vy;
+        if (!(mo & kPrescribedX)) vx *= damp;
+        if (!(mo & kPrescribedY)) vy *= damp;
+        a.damping_work[i] += 0.5 * a.mass[i] * (ke0 - vx * vx - vy * vy);
       }
-    });
-  }
+      a.vx[i] = vx;
+      a.vy[i] = vy;
+      a.omega[i] = w;
+      a.dx_step[i] = vx * dt;
+      a.dy_step[i] = vy * dt;
+      a.ux[i] += a.dx_step[i];
+      a.uy[i] += a.dy_step[i];
+      if constexpr (Flags::rotation) {
+        a.dtheta_step[i] = w * dt;
+        a.theta[i] += a.dtheta_step[i];
+      }
+    }
+    if (track_moves) {
+      double max_move2 = 0;
+      for (std::size_t i = b; i < e; ++i) {
+        const double ex = a.ux[i] - ux_at_rebuild_[i], ey = a.uy[i] - uy_at_rebuild_[i];
+        max_move2 = std::max(max_move2, ex * ex + ey * ey);
+      }
+      chunk_move2_[chunk] = max_move2;
+    }
+  };
+
+  // -- pair kinematics: normal and shear relative displacements, predictor side strains --------
+  // Raw pointers and a branch-free body (the linked test is a factor). Scalar on purpose: this
+  // file is compiled without auto-vectorisation (mca/solver/CMakeLists.txt).
+  const auto stage_kinematics = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_pairs(chunk);
+    const std::uint32_t* __restrict pi = p.i.data();
+    const std::uint32_t* __restrict pj = p.j.data();
+    const std::uint8_t* __restrict state = p.state.data();
+    const double* __restrict qi = p.q_i.data();
+    const double* __restrict qj = p.q_j.data();
+    const double* __restrict rx = a.ref_x.data();
+    const double* __restrict ry = a.ref_y.data();
+    const double* __restrict ux = a.ux.data();
+    const double* __restrict uy = a.uy.data();
+    const double* __restrict sx = a.dx_step.data();
+    const double* __restrict sy = a.dy_step.data();
+    const double* __restrict st = a.dtheta_step.data();
+    const double* __restrict g = a.shear_Pa.data();
+    double* __restrict nx_out = p.nx.data();
+    double* __restrict ny_out = p.ny.data();
+    double* __restrict dr_out = p.dr.data();
+    double* __restrict dl_out = p.dl.data();
+    double* __restrict dei_out = p.deps_i.data();
+    double* __restrict dej_out = p.deps_j.data();
+#pragma GCC ivdep
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = pi[k], j = pj[k];
+      const double ddx = sx[j] - sx[i], ddy = sy[j] - sy[i];
+      const double Dx = (rx[j] - rx[i]) + (ux[j] - ux[i]);
+      const double Dy = (ry[j] - ry[i]) + (uy[j] - uy[i]);
+      const double r_new = std::sqrt(Dx * Dx + Dy * Dy);
+      const double inv_r = 1.0 / r_new;
+      // r_new − r_old free of cancellation: (|D|² − |D − δ|²)/(|D| + |D − δ|), where the old
+      // length of a linked pair is q_i + q_j (kept equal to it step by step).
+      const double dr = (ddx * (2.0 * Dx - ddx) + ddy * (2.0 * Dy - ddy)) / (r_new + qi[k] + qj[k]);
+      const double nx = Dx * inv_r, ny = Dy * inv_r;
+      double dl = -ddx * ny + ddy * nx;  // relative displacement along t = (−n_y, n_x)
+      if constexpr (Flags::rotation) dl -= st[i] * qi[k] + st[j] * qj[k];
+      nx_out[k] = nx;
+      ny_out[k] = ny;
+      dr_out[k] = dr;
+      dl_out[k] = dl;
+      // Predictor: split by shear stiffness alone (equal 2G·Δε on both sides); zero when
+      // unlinked (an unlinked pair adds nothing to the automata's mean stress).
+      const double linked = state[k] == std::uint8_t(PairState::Linked) ? 1.0 : 0.0;
+      const double gi = g[i], gj = g[j];
+      const double w = linked * dr / (qi[k] * gj + qj[k] * gi);
+      dei_out[k] = w * gj;
+      dej_out[k] = w * gi;
+    }
+  };
 
   // -- mean-stress increments: Δσ_mean = K_eff·(S/Ω)·Σ q·Δε_side (physics.md §3, option b) -----
-  {
-    PhaseTimer timer(phase_s_[int(Phase::MeanStress)]);
-    parallel_blocks(n, threads, [&](std::size_t b, std::size_t e, int) {
-      const std::uint32_t* __restrict sp = six_->pair.data();
-      const double* __restrict ss = six_->side.data();
-      const double* __restrict qi = p.q_i.data();
-      const double* __restrict qj = p.q_j.data();
-      const double* __restrict dei = p.deps_i.data();
-      const double* __restrict dej = p.deps_j.data();
-      const double* __restrict factor = a.mean_factor.data();
-      double* __restrict out = a.mean_increment.data();
+  const auto stage_mean_stress = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_automata(chunk);
+    const std::uint32_t* __restrict sp = six_->pair.data();
+    const std::uint8_t* __restrict ss = six_->side.data();
+    const double* __restrict qi = p.q_i.data();
+    const double* __restrict qj = p.q_j.data();
+    const double* __restrict dei = p.deps_i.data();
+    const double* __restrict dej = p.deps_j.data();
+    const double* __restrict factor = a.mean_factor.data();
+    double* __restrict out = a.mean_increment.data();
 #pragma GCC ivdep
-      for (std::size_t i = b; i < e; ++i) {
-        double acc = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      double acc = 0;
 #pragma GCC unroll 6
-        for (int s = 0; s < 6; ++s) {
-          const std::uint32_t k = sp[6 * i + s];
-          const double side = ss[6 * i + s];
-          acc += side == 1.0 ? qi[k] * dei[k] : side == 2.0 ? qj[k] * dej[k] : 0.0;
-        }
-        out[i] = factor[i] * acc;
+      for (int s = 0; s < 6; ++s) {
+        const std::uint32_t k = sp[6 * i + s];
+        const int side = ss[6 * i + s];
+        acc += side == 1 ? qi[k] * dei[k] : side == 2 ? qj[k] * dej[k] : 0.0;
       }
-    });
-  }
+      out[i] = factor[i] * acc;
+    }
+  };
 
   // -- pair elastic update: final split with σ_ij = σ_ji, increments of σ and τ, new q ---------
-  {
-    PhaseTimer timer(phase_s_[int(Phase::PairUpdate)]);
-    parallel_blocks(np, threads, [&](std::size_t b, std::size_t e, int) {
-      const std::uint32_t* __restrict pi = p.i.data();
-      const std::uint32_t* __restrict pj = p.j.data();
-      const std::uint8_t* __restrict state = p.state.data();
-      const double* __restrict dr = p.dr.data();
-      const double* __restrict dl = p.dl.data();
-      const double* __restrict g = a.shear_Pa.data();
-      const double* __restrict ig = a.inv_shear.data();
-      const double* __restrict D = a.mean_coupling.data();
-      const double* __restrict dm = a.mean_increment.data();
-      double* __restrict qi_io = p.q_i.data();
-      double* __restrict qj_io = p.q_j.data();
-      double* __restrict sigma = p.sigma.data();
-      double* __restrict tau = p.tau.data();
+  const auto stage_pair_update = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_pairs(chunk);
+    const std::uint32_t* __restrict pi = p.i.data();
+    const std::uint32_t* __restrict pj = p.j.data();
+    const std::uint8_t* __restrict state = p.state.data();
+    const double* __restrict dr = p.dr.data();
+    const double* __restrict dl = p.dl.data();
+    const double* __restrict g = a.shear_Pa.data();
+    const double* __restrict ig = a.inv_shear.data();
+    const double* __restrict D = a.mean_coupling.data();
+    const double* __restrict dm = a.mean_increment.data();
+    double* __restrict qi_io = p.q_i.data();
+    double* __restrict qj_io = p.q_j.data();
+    double* __restrict sigma = p.sigma.data();
+    double* __restrict tau = p.tau.data();
 #pragma GCC ivdep
-      for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t i = pi[k], j = pj[k];
-        const double qi = qi_io[k], qj = qj_io[k];
-        const double bi = D[i] * dm[i], bj = D[j] * dm[j];
-        // q_i·Δε_i + q_j·Δε_j = Δr and 2G_i·Δε_i + b_i = 2G_j·Δε_j + b_j.
-        const double gi = g[i], gj = g[j];
-        const double dei = (2.0 * gj * dr[k] - qj * (bi - bj)) / (2.0 * (gj * qi + gi * qj));
-        const double dej = (dr[k] - qi * dei) / qj;
-        // Shear: τ equal on both sides, Δτ = 2·Δl / (q_i/G_i + q_j/G_j).
-        const double dtau = 2.0 * dl[k] / (qi * ig[i] + qj * ig[j]);
-        const bool linked = state[k] == std::uint8_t(PairState::Linked);
-        sigma[k] = linked ? sigma[k] + 2.0 * gi * dei + bi : sigma[k];
-        tau[k] = linked ? tau[k] + dtau : tau[k];
-        qi_io[k] = linked ? qi * (1.0 + dei) : qi;
-        qj_io[k] = linked ? qj * (1.0 + dej) : qj;
-      }
-    });
-  }
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = pi[k], j = pj[k];
+      const double qi = qi_io[k], qj = qj_io[k];
+      const double bi = D[i] * dm[i], bj = D[j] * dm[j];
+      // q_i·Δε_i + q_j·Δε_j = Δr and 2G_i·Δε_i + b_i = 2G_j·Δε_j + b_j.
+      const double gi = g[i], gj = g[j];
+      const double dei = (2.0 * gj * dr[k] - qj * (bi - bj)) / (2.0 * (gj * qi + gi * qj));
+      const double dej = (dr[k] - qi * dei) / qj;
+      // Shear: τ equal on both sides, Δτ = 2·Δl / (q_i/G_i + q_j/G_j).
+      const double dtau = 2.0 * dl[k] / (qi * ig[i] + qj * ig[j]);
+      const bool linked = state[k] == std::uint8_t(PairState::Linked);
+      sigma[k] = linked ? sigma[k] + 2.0 * gi * dei + bi : sigma[k];
+      tau[k] = linked ? tau[k] + dtau : tau[k];
+      qi_io[k] = linked ? qi * (1.0 + dei) : qi;
+      qj_io[k] = linked ? qj * (1.0 + dej) : qj;
+    }
+  };
 
   // -- automata: averaged stress, σ_zz, J2 return (Wilkins), ultimate strain --------------------
-  {
-    PhaseTimer timer(phase_s_[int(Phase::Automata)]);
-    parallel_blocks(n, threads, [&](std::size_t b, std::size_t e, int) {
-      averaged_stress(a, p, *six_, b, e, face_over_area);  // the elastic trial
-      for (std::size_t i = b; i < e; ++i) {
-        const KernelMaterial& mi = mat[a.material[i]];
-        a.mean_stress[i] += a.mean_increment[i];
-        if constexpr (Flags::plane_strain) a.szz[i] += mi.mean_coupling * a.mean_increment[i];
-        mixture::PlaneStress3 t{a.sxx[i], a.syy[i], a.sxy[i], Flags::plane_strain ? a.szz[i] : 0.0};
-        a.yielded[i] = 0;
-        if constexpr (Flags::plastic) {
-          if (mi.plastic && !a.failed[i]) {
-            mixture::J2Parameters jp;
-            jp.shear_modulus_Pa = mi.shear_modulus_Pa;
-            jp.youngs_modulus_Pa = mi.youngs_modulus_Pa;
-            jp.poisson_ratio = mi.poisson_ratio;
-            jp.initial_yield_Pa = mi.initial_yield_Pa;
-            jp.hardening_modulus_Pa = mi.hardening_modulus_Pa;
-            const mixture::ReturnMapResult r =
-                Flags::plane_strain ? mixture::radial_return_3d(t, a.eq_plastic_strain[i], jp)
-                                    : mixture::plane_stress_return(t, a.eq_plastic_strain[i], jp);
-            if (r.yielded) {
-              a.yielded[i] = 1;
-              a.ret_centre[i] = r.centre;
-              a.ret_centre_scale[i] = r.centre_scale;
-              a.ret_dev_scale[i] = r.deviator_scale;
-              t = mixture::apply_return(t, r, !Flags::plane_strain);
-              if constexpr (Flags::plane_strain) {
-                a.szz[i] = t.zz;
-              } else {
-                // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it;
-                // the volumetric energy this releases is plastic work.
-                const double before = volumetric_energy(mi, a.mean_stress[i], area);
-                a.mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
-                a.plastic_work[i] += before - volumetric_energy(mi, a.mean_stress[i], area);
-              }
-              const double dep = r.plastic_strain_increment;
-              a.eq_plastic_strain[i] += dep;
-              // End of the response function: the automaton loses its bonds — a fracture
-              // effect: with fracture off it hardens on past ε_u (no bond ever breaks).
-              if constexpr (Flags::fracture)
-                if (a.eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
-                    mi.ultimate_strain)
-                  a.failed[i] = 1;
+  const auto stage_automata = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_automata(chunk);
+    averaged_stress(a, p, *six_, b, e, face_over_area);  // the elastic trial
+    for (std::size_t i = b; i < e; ++i) {
+      const KernelMaterial& mi = mat[a.material[i]];
+      a.mean_stress[i] += a.mean_increment[i];
+      if constexpr (Flags::plane_strain) a.szz[i] += mi.mean_coupling * a.mean_increment[i];
+      mixture::PlaneStress3 t{a.sxx[i], a.syy[i], a.sxy[i], Flags::plane_strain ? a.szz[i] : 0.0};
+      a.yielded[i] = 0;
+      if constexpr (Flags::plastic) {
+        if (mi.plastic && !a.failed[i]) {
+          mixture::J2Parameters jp;
+          jp.shear_modulus_Pa = mi.shear_modulus_Pa;
+          jp.youngs_modulus_Pa = mi.youngs_modulus_Pa;
+          jp.poisson_ratio = mi.poisson_ratio;
+          jp.initial_yield_Pa = mi.initial_yield_Pa;
+          jp.hardening_modulus_Pa = mi.hardening_modulus_Pa;
+          const mixture::ReturnMapResult r =
+              Flags::plane_strain ? mixture::radial_return_3d(t, a.eq_plastic_strain[i], jp)
+                                  : mixture::plane_stress_return(t, a.eq_plastic_strain[i], jp);
+          if (r.yielded) {
+            a.yielded[i] = 1;
+            a.ret_centre[i] = r.centre;
+            a.ret_centre_scale[i] = r.centre_scale;
+            a.ret_dev_scale[i] = r.deviator_scale;
+            t = mixture::apply_return(t, r, !Flags::plane_strain);
+            if constexpr (Flags::plane_strain) {
+              a.szz[i] = t.zz;
+            } else {
+              // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it;
+              // the volumetric energy this releases is plastic work.
+              const double before = volumetric_energy(mi, a.mean_stress[i], area);
+              a.mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
+              a.plastic_work[i] += before - volumetric_energy(mi, a.mean_stress[i], area);
             }
+            const double dep = r.plastic_strain_increment;
+            a.eq_plastic_strain[i] += dep;
+            // End of the response function: the automaton loses its bonds — a fracture
+            // effect: with fracture off it hardens on past ε_u (no bond ever breaks).
+            if constexpr (Flags::fracture)
+              if (a.eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
+                  mi.ultimate_strain)
+                a.failed[i] = 1;
           }
         }
-        a.sxx[i] = t.xx;
-        a.syy[i] = t.yy;
-        a.sxy[i] = t.xy;
       }
-    });
-  }
+      a.sxx[i] = t.xx;
+      a.syy[i] = t.yy;
+      a.sxy[i] = t.xy;
+    }
+  };
 
   // -- bond forces: plastic side corrections, Drucker–Prager breakage, unlinked contacts -------
-  {
-    PhaseTimer timer(phase_s_[int(Phase::BondForces)]);
-    const bool contact = eff.contact;
-    for (auto& tb : thread_breaks_) tb.clear();
-    parallel_blocks(np, threads, [&](std::size_t b, std::size_t e, int thread) {
-      auto& events = thread_breaks_[std::size_t(thread)];
-      for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t i = p.i[k], j = p.j[k];
-        const KernelMaterial& mi = mat[a.material[i]];
-        const KernelMaterial& mj = mat[a.material[j]];
-        const double qi = p.q_i[k], qj = p.q_j[k];
-        double sg = p.sigma[k], tu = p.tau[k];
-        bool linked = p.state[k] == std::uint8_t(PairState::Linked);
-        if (linked) {
-          if constexpr (Flags::plastic) {
-            if (a.yielded[i] | a.yielded[j]) {
-              // Each side takes its automaton's return; the pair force is the series (compliance-
-              // weighted) combination: with one side relaxing plastically at fixed pair length,
-              // the common force drops by that side's share of the compliance q/G.
-              double si = sg, ti = tu, sj = sg, tj = tu;
-              if (a.yielded[i]) {
-                const double c = a.ret_centre[i];
-                si = c * a.ret_centre_scale[i] + (sg - c) * a.ret_dev_scale[i];
-                ti = tu * a.ret_dev_scale[i];
-              }
-              if (a.yielded[j]) {
-                const double c = a.ret_centre[j];
-                sj = c * a.ret_centre_scale[j] + (sg - c) * a.ret_dev_scale[j];
-                tj = tu * a.ret_dev_scale[j];
-              }
-              const double wi = qi * mi.inv_shear_modulus, wj = qj * mj.inv_shear_modulus;
-              const double inv = 1.0 / (wi + wj);
-              // Plastic work: the elastic energy the return takes out of the bond at fixed
-              // geometry (exact bookkeeping; Ω·σ·Δε_p would over-count where a yielded automaton
-              // borders an elastic one and only part of its return reaches the bond).
-              // Before the return the automata had their pre-return σ_mean (plane stress lowers it
-              // with the centre mode: see the automata phase).
-              double mean_i_before = a.mean_stress[i], mean_j_before = a.mean_stress[j];
-              if constexpr (!Flags::plane_strain) {
-                if (a.yielded[i])
-                  mean_i_before += (2.0 / 3.0) * a.ret_centre[i] * (1.0 - a.ret_centre_scale[i]);
-                if (a.yielded[j])
-                  mean_j_before += (2.0 / 3.0) * a.ret_centre[j] * (1.0 - a.ret_centre_scale[j]);
-              }
-              const double u_before =
-                  pair_elastic_state(mi, mj, qi, qj, sg, tu, mean_i_before, mean_j_before, S)
-                      .energy_J_per_m;
-              sg = (wi * si + wj * sj) * inv;
-              tu = (wi * ti + wj * tj) * inv;
-              p.plastic_work[k] +=
-                  u_before -
-                  pair_elastic_state(mi, mj, qi, qj, sg, tu, a.mean_stress[i], a.mean_stress[j], S)
-                      .energy_J_per_m;
+  const bool contact = eff.contact;
+  const auto stage_bond_forces = [&](std::size_t chunk) {
+    const auto [b, e] = chunk_pairs(chunk);
+    auto& events = chunk_breaks_[chunk];
+    events.clear();
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = p.i[k], j = p.j[k];
+      const KernelMaterial& mi = mat[a.material[i]];
+      const KernelMaterial& mj = mat[a.material[j]];
+      const double qi = p.q_i[k], qj = p.q_j[k];
+      double sg = p.sigma[k], tu = p.tau[k];
+      bool linked = p.state[k] == std::uint8_t(PairState::Linked);
+      if (linked) {
+        if constexpr (Flags::plastic) {
+          if (a.yielded[i] | a.yielded[j]) {
+            // Each side takes its automaton's return; the pair force is the series (compliance-
+            // weighted) combination: with one side relaxing plastically at fixed pair length,
+            // the common force drops by that side's share of the compliance q/G.
+            double si = sg, ti = tu, sj = sg, tj = tu;
+            if (a.yielded[i]) {
+              const double c = a.ret_centre[i];
+              si = c * a.ret_centre_scale[i] + (sg - c) * a.ret_dev_scale[i];
+              ti = tu * a.ret_dev_scale[i];
             }
-          }
-          if constexpr (Flags::fracture) {
-            // Contact-point tensor interpolated between the automata (physics.md §7).
-            const double f = qi / (qi + qj);
-            mixture::PlaneStress3 c{
-                a.sxx[i] + (a.sxx[j] - a.sxx[i]) * f, a.syy[i] + (a.syy[j] - a.syy[i]) * f,
-                a.sxy[i] + (a.sxy[j] - a.sxy[i]) * f,
-                Flags::plane_strain ? a.szz[i] + (a.szz[j] - a.szz[i]) * f : 0.0};
-            if (mixture::drucker_prager_exceeded(c, p.strength_ratio[k],
-                                                 p.compressive_strength_Pa[k])) {
-              BreakEvent ev;
-              ev.time_s = time_s_ + dt;
-              ev.pair = std::uint32_t(k);
-              ev.i = i;
-              ev.j = j;
-              ev.type = p.type[k];
-              ev.cause = BreakCause::DruckerPrager;
-              ev.sigma_Pa = sg;
-              ev.tau_Pa = tu;
-              events.push_back(ev);
-              linked = false;
-              p.state[k] = std::uint8_t(PairState::Unlinked);
-              const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
-              // Unstressed contact distance such that a compressed bond keeps its normal force.
-              p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
+            if (a.yielded[j]) {
+              const double c = a.ret_centre[j];
+              sj = c * a.ret_centre_scale[j] + (sg - c) * a.ret_dev_scale[j];
+              tj = tu * a.ret_dev_scale[j];
             }
+            const double wi = qi * mi.inv_shear_modulus, wj = qj * mj.inv_shear_modulus;
+            const double inv = 1.0 / (wi + wj);
+            // Plastic work: the elastic energy the return takes out of the bond at fixed
+            // geometry (exact bookkeeping; Ω·σ·Δε_p would over-count where a yielded automaton
+            // borders an elastic one and only part of its return reaches the bond).
+            // Before the return the automata had their pre-return σ_mean (plane stress lowers it
+            // with the centre mode: see the automata phase).
+            double mean_i_before = a.mean_stress[i], mean_j_before = a.mean_stress[j];
+            if constexpr (!Flags::plane_strain) {
+              if (a.yielded[i])
+                mean_i_before += (2.0 / 3.0) * a.ret_centre[i] * (1.0 - a.ret_centre_scale[i]);
+              if (a.yielded[j])
+                mean_j_before += (2.0 / 3.0) * a.ret_centre[j] * (1.0 - a.ret_centre_scale[j]);
+            }
+            const double u_before =
+                pair_elastic_state(mi, mj, qi, qj, sg, tu, mean_i_before, mean_j_before, S)
+                    .energy_J_per_m;
+            sg = (wi * si + wj * sj) * inv;
+            tu = (wi * ti + wj * tj) * inv;
+            p.plastic_work[k] +=
+                u_before -
+                pair_elastic_state(mi, mj, qi, qj, sg, tu, a.mean_stress[i], a.mean_stress[j], S)
+                    .energy_J_per_m;
           }
         }
-        if (!linked) {
-          if (contact) {
-            // Compression only, from the geometry (the q's are frozen once unlinked).
-            const double Dx = (a.ref_x[j] - a.ref_x[i]) + (a.ux[j] - a.ux[i]);
-            const double Dy = (a.ref_y[j] - a.ref_y[i]) + (a.uy[j] - a.uy[i]);
-            const double dist = std::sqrt(Dx * Dx + Dy * Dy);
-            const double r0 = p.contact_gap_m[k];
-            const double gap = dist - r0;
-            if (gap < 0) {
-              const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
-              sg = mc * gap / r0;
-              if (mu > 0) {
-                const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
-                tu += 2.0 * g * p.dl[k] / r0;
-                const double cap = mu * std::abs(sg);
-                tu = std::clamp(tu, -cap, cap);
-              } else {
-                tu = 0.0;
-              }
+        if constexpr (Flags::fracture) {
+          // Contact-point tensor interpolated between the automata (physics.md §7).
+          const double f = qi / (qi + qj);
+          mixture::PlaneStress3 c{a.sxx[i] + (a.sxx[j] - a.sxx[i]) * f,
+                                  a.syy[i] + (a.syy[j] - a.syy[i]) * f,
+                                  a.sxy[i] + (a.sxy[j] - a.sxy[i]) * f,
+                                  Flags::plane_strain ? a.szz[i] + (a.szz[j] - a.szz[i]) * f : 0.0};
+          if (mixture::drucker_prager_exceeded(c, p.strength_ratio[k],
+                                               p.compressive_strength_Pa[k])) {
+            BreakEvent ev;
+            ev.time_s = time_s_ + dt;
+            ev.pair = std::uint32_t(k);
+            ev.i = i;
+            ev.j = j;
+            ev.type = p.type[k];
+            ev.cause = BreakCause::DruckerPrager;
+            ev.sigma_Pa = sg;
+            ev.tau_Pa = tu;
+            events.push_back(ev);
+            linked = false;
+            p.state[k] = std::uint8_t(PairState::Unlinked);
+            const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
+            // Unstressed contact distance such that a compressed bond keeps its normal force.
+            p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
+          }
+        }
+      }
+      if (!linked) {
+        if (contact) {
+          // Compression only, from the geometry (the q's are frozen once unlinked).
+          const double Dx = (a.ref_x[j] - a.ref_x[i]) + (a.ux[j] - a.ux[i]);
+          const double Dy = (a.ref_y[j] - a.ref_y[i]) + (a.uy[j] - a.uy[i]);
+          const double dist = std::sqrt(Dx * Dx + Dy * Dy);
+          const double r0 = p.contact_gap_m[k];
+          const double gap = dist - r0;
+          if (gap < 0) {
+            const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
+            sg = mc * gap / r0;
+            if (mu > 0) {
+              const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
+              tu += 2.0 * g * p.dl[k] / r0;
+              const double cap = mu * std::abs(sg);
+              tu = std::clamp(tu, -cap, cap);
             } else {
-              sg = 0.0;
               tu = 0.0;
             }
           } else {
             sg = 0.0;
             tu = 0.0;
           }
-        }
-        p.sigma[k] = sg;
-        p.tau[k] = tu;
-        const double nx = p.nx[k], ny = p.ny[k];
-        p.fx[k] = S * (sg * nx - tu * ny);
-        p.fy[k] = S * (sg * ny + tu * nx);
-        if constexpr (Flags::rotation) {
-          p.torque_i[k] = qi * S * tu;
-          p.torque_j[k] = qj * S * tu;
+        } else {
+          sg = 0.0;
+          tu = 0.0;
         }
       }
-    });
-  }
+      p.sigma[k] = sg;
+      p.tau[k] = tu;
+      const double nx = p.nx[k], ny = p.ny[k];
+      p.fx[k] = S * (sg * nx - tu * ny);
+      p.fy[k] = S * (sg * ny + tu * nx);
+      if constexpr (Flags::rotation) {
+        p.torque_i[k] = qi * S * tu;
+        p.torque_j[k] = qj * S * tu;
+      }
+    }
+  };
 
+  // -- the fused sweep: drift → kinematics → mean stress → pair update → automata → bond forces,
+  // chunk by chunk (wavefront.hpp) -----------------------------------------------------------
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<WavefrontStage> stages{
+        {stage_drift, StageKind::Automaton},       {stage_kinematics, StageKind::Pair},
+        {stage_mean_stress, StageKind::Automaton}, {stage_pair_update, StageKind::Pair},
+        {stage_automata, StageKind::Automaton},    {stage_bond_forces, StageKind::Pair}};
+    std::fill(stage_s_.begin(), stage_s_.end(), 0.0);
+    wavefront_->run(stages, chunk_count_, threads, stage_s_.data());
+    // The stages interleave: their wall time is the sweep's, shared by the time spent in each.
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    constexpr Phase kStagePhase[] = {Phase::Drift,      Phase::Kinematics, Phase::MeanStress,
+                                     Phase::PairUpdate, Phase::Automata,   Phase::BondForces};
+    double busy = 0;
+    for (double sec : stage_s_) busy += sec;
+    for (std::size_t t = 0; t < stage_s_.size(); ++t)
+      phase_s_[int(kStagePhase[t % 6])] += busy > 0 ? wall * stage_s_[t] / busy : 0.0;
+  }
   // -- fracture bookkeeping (serial, few events, in pair order) --------------------------------
   if constexpr (Flags::fracture || Flags::plastic) {
     PhaseTimer timer(phase_s_[int(Phase::Fracture)]);
     const std::size_t first_new = breaks_.size();
-    for (auto& tb : thread_breaks_) breaks_.insert(breaks_.end(), tb.begin(), tb.end());
+    for (const auto& cb : chunk_breaks_) breaks_.insert(breaks_.end(), cb.begin(), cb.end());
     if constexpr (Flags::plastic && Flags::fracture) fail_automata_beyond_ultimate_strain();
     if (breaks_.size() > first_new) apply_breaks(first_new);
   }
@@ -652,15 +703,10 @@ void Solver::step_impl() {
   // -- contacts between automata that were never lattice neighbours ----------------------------
   // Neighbour lists (cell-list contacts, rigid-body candidates) are rebuilt only when something
   // moved more than half the skin since the last build, or bonds broke.
-  ContactArrays& ct = m.contacts;
   const bool automaton_contacts = eff.contact && !breaks_.empty();
   if (automaton_contacts || !m.cylinders.empty()) {
     PhaseTimer timer(phase_s_[int(Phase::Contacts)]);
-    double max_move2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ex = a.ux[i] - ux_at_rebuild_[i], ey = a.uy[i] - uy_at_rebuild_[i];
-      max_move2 = std::max(max_move2, ex * ex + ey * ey);
-    }
+    const double max_move2 = *std::max_element(chunk_move2_.begin(), chunk_move2_.end());
     const double half_skin = 0.5 * settings_.contact_skin * m.geometry().size_m;
     if (contacts_dirty_ || max_move2 > half_skin * half_skin ||
         cylinder_travel_since_rebuild_ > half_skin)
@@ -703,9 +749,9 @@ void Solver::step_impl() {
   if (!m.cylinders.empty()) {
     PhaseTimer timer(phase_s_[int(Phase::RigidBodies)]);
     const double half = 0.5 * m.geometry().size_m;
-    std::fill(ext_fx_.begin(), ext_fx_.end(), 0.0);
-    std::fill(ext_fy_.begin(), ext_fy_.end(), 0.0);
-    std::fill(ext_torque_.begin(), ext_torque_.end(), 0.0);
+    // Only the automata touched last step carry a force to clear.
+    for (const std::uint32_t i : ext_touched_) ext_fx_[i] = ext_fy_[i] = ext_torque_[i] = 0.0;
+    ext_touched_.clear();
     for (auto& cyl : m.cylinders) {
       const double old_fx = cyl.force_x_N_per_m, old_fy = cyl.force_y_N_per_m;
       cyl.force_x_N_per_m = cyl.force_y_N_per_m = cyl.contact_energy_J_per_m = 0.0;
@@ -735,6 +781,7 @@ void Solver::step_impl() {
           cyl.candidate_tau[c] = ft;
         }
         const double fx = fn * nx - ft * ny, fy = fn * ny + ft * nx;
+        ext_touched_.push_back(i);
         ext_fx_[i] += fx;
         ext_fy_[i] += fy;
         if constexpr (Flags::rotation) ext_torque_[i] += -half * ft;
@@ -746,15 +793,21 @@ void Solver::step_impl() {
       energy_.external_work -=
           0.5 * ((old_fx + cyl.force_x_N_per_m) * cvx + (old_fy + cyl.force_y_N_per_m) * cvy) * dt;
     }
+    // In id order, once each (two cylinders may touch one automaton).
+    std::sort(ext_touched_.begin(), ext_touched_.end());
+    ext_touched_.erase(std::unique(ext_touched_.begin(), ext_touched_.end()), ext_touched_.end());
   }
 
-  // -- gather: each automaton sums its pairs' forces in slot order -----------------------------
+  // -- gather and kick: each automaton sums its pairs' forces in slot order, then the second half
+  // kick with the new forces -------------------------------------------------------------------
+  time_s_ += dt;
+  ++steps_;
+  const double lf_new = load_factor();
   {
     PhaseTimer timer(phase_s_[int(Phase::Gather)]);
-    const bool has_ext = !m.cylinders.empty();
     parallel_blocks(n, threads, [&](std::size_t b, std::size_t e, int) {
       const std::uint32_t* __restrict sp = six_->pair.data();
-      const double* __restrict ss = six_->side.data();
+      const std::uint8_t* __restrict ss = six_->side.data();
       const double* __restrict pfx = p.fx.data();
       const double* __restrict pfy = p.fy.data();
       const double* __restrict ti = p.torque_i.data();
@@ -768,48 +821,38 @@ void Solver::step_impl() {
 #pragma GCC unroll 6
         for (int s = 0; s < 6; ++s) {
           const std::uint32_t k = sp[6 * i + s];
-          const double side = ss[6 * i + s];
-          const double sign = side == 1.0 ? 1.0 : side == 2.0 ? -1.0 : 0.0;
+          const int side = ss[6 * i + s];
+          const double sign = side == 1 ? 1.0 : side == 2 ? -1.0 : 0.0;
           fx += sign * pfx[k];
           fy += sign * pfy[k];
-          if constexpr (Flags::rotation) tq += side == 1.0 ? ti[k] : side == 2.0 ? tj[k] : 0.0;
+          if constexpr (Flags::rotation) tq += side == 1 ? ti[k] : side == 2 ? tj[k] : 0.0;
         }
         afx[i] = fx;
         afy[i] = fy;
         atq[i] = tq;
       }
-      if (has_ext)
-        for (std::size_t i = b; i < e; ++i) {
-          afx[i] += ext_fx_[i];
-          afy[i] += ext_fy_[i];
-          atq[i] += ext_torque_[i];
-        }
-    });
-    if (!ct.slot_begin.empty()) {
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t s = ct.slot_begin[i]; s < ct.slot_begin[i + 1]; ++s) {
-          const std::uint32_t entry = ct.slots[s], c = entry & kSlotIndexMask;
-          const double sign = (entry & kSlotIsJ) ? -1.0 : 1.0;
-          a.fx[i] += sign * ct.fx[c];
-          a.fy[i] += sign * ct.fy[c];
-          if constexpr (Flags::rotation) a.torque[i] += ct.torque[c];
-        }
-    }
-  }
-
-  // -- kick: second half with the new forces; grips take the reaction -------------------------
-  {
-    PhaseTimer timer(phase_s_[int(Phase::Kick)]);
-    time_s_ += dt;
-    ++steps_;
-    const double lf_new = load_factor();
-    parallel_blocks(n, threads, [&](std::size_t b, std::size_t e, int) {
+      // Rigid-body forces on the automata of this block that a cylinder touches.
+      for (auto it = std::lower_bound(ext_touched_.begin(), ext_touched_.end(), std::uint32_t(b));
+           it != ext_touched_.end() && *it < e; ++it) {
+        afx[*it] += ext_fx_[*it];
+        afy[*it] += ext_fy_[*it];
+        atq[*it] += ext_torque_[*it];
+      }
+      if (!ct.slot_begin.empty())
+        for (std::size_t i = b; i < e; ++i)
+          for (std::uint32_t s = ct.slot_begin[i]; s < ct.slot_begin[i + 1]; ++s) {
+            const std::uint32_t entry = ct.slots[s], c = entry & kSlotIndexMask;
+            const double sign = (entry & kSlotIsJ) ? -1.0 : 1.0;
+            afx[i] += sign * ct.fx[c];
+            afy[i] += sign * ct.fy[c];
+            if constexpr (Flags::rotation) atq[i] += ct.torque[c];
+          }
       for (std::size_t i = b; i < e; ++i) {
         const std::uint8_t mo = a.motion[i];
         double vx = (mo & kPrescribedX) ? a.prescribed_vx[i] * lf_new
-                                        : a.vx[i] + half_dt * a.fx[i] * a.inv_mass[i];
+                                        : a.vx[i] + half_dt * afx[i] * a.inv_mass[i];
         double vy = (mo & kPrescribedY) ? a.prescribed_vy[i] * lf_new
-                                        : a.vy[i] + half_dt * a.fy[i] * a.inv_mass[i];
+                                        : a.vy[i] + half_dt * afy[i] * a.inv_mass[i];
         if (eff.damping) {
           const double ke0 = vx * vx + vy * vy;
           if (!(mo & kPrescribedX)) vx *= damp;
@@ -819,9 +862,14 @@ void Solver::step_impl() {
         a.vx[i] = vx;
         a.vy[i] = vy;
         if constexpr (Flags::rotation)
-          if (!(a.motion[i] & kFixedSpin)) a.omega[i] += half_dt * a.torque[i] * a.inv_inertia[i];
+          if (!(mo & kFixedSpin)) a.omega[i] += half_dt * atq[i] * a.inv_inertia[i];
       }
     });
+  }
+
+  // -- grips take the reaction ----------------------------------------------------------------
+  {
+    PhaseTimer timer(phase_s_[int(Phase::Kick)]);
     // Grip work: the grip force is what keeps a prescribed component on its velocity,
     // F_grip = m·Δv/Δt − F_internal; work F_grip·Δx (trapezoid over the step).
     for (std::size_t g = 0; g < prescribed_.size(); ++g) {

@@ -13,6 +13,7 @@ struct RunOptions {
   bool quiet = false;
   int threads = 1;
   bool write_snapshots = true;
+  std::size_t sweep_chunk_automata = 512;  ///< SolverSettings::min_chunk_automata (speed only)
 };
 
 /// Runs `scenario` on `model` into `out` (staged: nothing is final until the caller commits).

@@ -3,6 +3,7 @@
 // time step split into named phases (style.md: LAMMPS verlet.cpp), each timed:
 //   drift → pair kinematics → mean-stress increments → pair elastic update → automaton tensors and
 //   plasticity → bond forces and fracture → contacts → rigid bodies → gather → kick.
+// The first six run fused, chunk by chunk, in one sweep over the automata (wavefront.hpp).
 // Effects are decided once (design.md): plasticity, fracture, rotation and the plane model select
 // one of 16 compiled kernels; contact, friction and damping are phases that are skipped when off.
 #include <array>
@@ -26,6 +27,9 @@ struct SolverSettings {
   double contact_skin = 0.3;          ///< cell-list skin, fraction of d
   double load_ramp_time_s = 0;        ///< half-cosine ramp of prescribed velocities
   int threads = 1;
+  /// Smallest chunk of the fused sweep (automata; wavefront.hpp). Results do not depend on it
+  /// (a test runs one chunk for all the automata against the default); the speed does.
+  std::size_t min_chunk_automata = 512;
   /// Stop with io::NumericalError when kinetic + elastic energy exceeds this multiple of the
   /// energy put in (initial + external work) plus a floor: the signature of an instability.
   double energy_blowup_factor = 1.5;
@@ -52,6 +56,7 @@ enum class Phase : int {
 const char* to_string(Phase p);
 
 struct SixSlots;
+class Wavefront;
 
 class Solver {
  public:
@@ -110,7 +115,14 @@ class Solver {
   // Cell-list bookkeeping: displacement since the last rebuild.
   std::vector<double> ux_at_rebuild_, uy_at_rebuild_;
   std::vector<double> ext_fx_, ext_fy_, ext_torque_;  // rigid-body forces on automata
-  std::vector<std::vector<BreakEvent>> thread_breaks_;
+  // The fused sweep (wavefront.hpp): chunks of automata and the pairs that start in each.
+  std::size_t chunk_size_ = 0, chunk_count_ = 0;
+  std::vector<std::size_t> pair_chunk_begin_;          ///< chunk_count_ + 1 pair offsets
+  std::vector<std::vector<BreakEvent>> chunk_breaks_;  ///< this step's breaks, per chunk
+  std::vector<double> chunk_move2_;  ///< largest squared move since the last rebuild, per chunk
+  std::vector<double> stage_s_;      ///< per thread and stage, seconds of the current sweep
+  std::unique_ptr<Wavefront> wavefront_;
+  std::vector<std::uint32_t> ext_touched_;  ///< automata a cylinder pushes this step (sorted)
   std::vector<double> scratch_;
   bool any_plastic_ = false;
   bool contacts_dirty_ = true;
