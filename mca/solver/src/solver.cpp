@@ -409,6 +409,7 @@ void Solver::step_impl() {
     double* __restrict dl_out = p.dl.data();
     double* __restrict dei_out = p.deps_i.data();
     double* __restrict dej_out = p.deps_j.data();
+    double* __restrict inv_Q_out = p.inv_split_stiffness.data();
 #pragma GCC ivdep
     for (std::size_t k = b; k < e; ++k) {
       const std::uint32_t i = pi[k], j = pj[k];
@@ -416,10 +417,13 @@ void Solver::step_impl() {
       const double Dx = (rx[j] - rx[i]) + (ux[j] - ux[i]);
       const double Dy = (ry[j] - ry[i]) + (uy[j] - uy[i]);
       const double r_new = std::sqrt(Dx * Dx + Dy * Dy);
-      const double inv_r = 1.0 / r_new;
       // r_new − r_old free of cancellation: (|D|² − |D − δ|²)/(|D| + |D − δ|), where the old
-      // length of a linked pair is q_i + q_j (kept equal to it step by step).
-      const double dr = (ddx * (2.0 * Dx - ddx) + ddy * (2.0 * Dy - ddy)) / (r_new + qi[k] + qj[k]);
+      // length of a linked pair is q_i + q_j (kept equal to it step by step). One division gives
+      // both 1/r_new and 1/(r_new + r_old): divisions and the square root bound this loop.
+      const double r_sum = r_new + (qi[k] + qj[k]);
+      const double inv_product = 1.0 / (r_new * r_sum);
+      const double inv_r = r_sum * inv_product;
+      const double dr = (ddx * (2.0 * Dx - ddx) + ddy * (2.0 * Dy - ddy)) * (r_new * inv_product);
       const double nx = Dx * inv_r, ny = Dy * inv_r;
       double dl = -ddx * ny + ddy * nx;  // relative displacement along t = (−n_y, n_x)
       if constexpr (Flags::rotation) dl -= st[i] * qi[k] + st[j] * qj[k];
@@ -431,7 +435,10 @@ void Solver::step_impl() {
       // unlinked (an unlinked pair adds nothing to the automata's mean stress).
       const double linked = state[k] == std::uint8_t(PairState::Linked) ? 1.0 : 0.0;
       const double gi = g[i], gj = g[j];
-      const double w = linked * dr / (qi[k] * gj + qj[k] * gi);
+      // 1/Q, Q = q_i·G_j + q_j·G_i: the pair update's split and shear stiffness use it too.
+      const double inv_Q = 1.0 / (qi[k] * gj + qj[k] * gi);
+      inv_Q_out[k] = inv_Q;
+      const double w = linked * dr * inv_Q;
       dei_out[k] = w * gj;
       dej_out[k] = w * gi;
     }
@@ -470,7 +477,7 @@ void Solver::step_impl() {
     const double* __restrict dr = p.dr.data();
     const double* __restrict dl = p.dl.data();
     const double* __restrict g = a.shear_Pa.data();
-    const double* __restrict ig = a.inv_shear.data();
+    const double* __restrict inv_Q = p.inv_split_stiffness.data();
     const double* __restrict D = a.mean_coupling.data();
     const double* __restrict dm = a.mean_increment.data();
     double* __restrict qi_io = p.q_i.data();
@@ -482,12 +489,14 @@ void Solver::step_impl() {
       const std::uint32_t i = pi[k], j = pj[k];
       const double qi = qi_io[k], qj = qj_io[k];
       const double bi = D[i] * dm[i], bj = D[j] * dm[j];
-      // q_i·Δε_i + q_j·Δε_j = Δr and 2G_i·Δε_i + b_i = 2G_j·Δε_j + b_j.
+      // q_i·Δε_i + q_j·Δε_j = Δr and 2G_i·Δε_i + b_i = 2G_j·Δε_j + b_j, solved with the
+      // kinematics' 1/Q (the same q: the update below is the first to change them).
       const double gi = g[i], gj = g[j];
-      const double dei = (2.0 * gj * dr[k] - qj * (bi - bj)) / (2.0 * (gj * qi + gi * qj));
-      const double dej = (dr[k] - qi * dei) / qj;
-      // Shear: τ equal on both sides, Δτ = 2·Δl / (q_i/G_i + q_j/G_j).
-      const double dtau = 2.0 * dl[k] / (qi * ig[i] + qj * ig[j]);
+      const double half_inv_Q = 0.5 * inv_Q[k];
+      const double dei = (2.0 * gj * dr[k] - qj * (bi - bj)) * half_inv_Q;
+      const double dej = (2.0 * gi * dr[k] + qi * (bi - bj)) * half_inv_Q;
+      // Shear: τ equal on both sides, Δτ = 2·Δl / (q_i/G_i + q_j/G_j) = 2·Δl·G_i·G_j/Q.
+      const double dtau = 2.0 * dl[k] * (gi * gj) * inv_Q[k];
       const bool linked = state[k] == std::uint8_t(PairState::Linked);
       sigma[k] = linked ? sigma[k] + 2.0 * gi * dei + bi : sigma[k];
       tau[k] = linked ? tau[k] + dtau : tau[k];

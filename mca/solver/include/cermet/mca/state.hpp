@@ -76,7 +76,8 @@ struct PairArrays {
   std::vector<double> sigma, tau;  ///< specific normal and shear force (Pa), equal on both sides
   std::vector<double> nx, ny;      ///< unit normal i → j (current)
   std::vector<double> dr, dl;      ///< this step's normal and tangential relative displacement (m)
-  std::vector<double> deps_i, deps_j;  ///< predictor side strains of this step
+  std::vector<double> deps_i, deps_j;       ///< predictor side strains of this step
+  std::vector<double> inv_split_stiffness;  ///< 1/(q_i·G_j + q_j·G_i) of this step (1/(m·Pa))
   std::vector<double> compressive_strength_Pa, strength_ratio;  ///< σ_c, a of the bond
   std::vector<double> contact_gap_m;  ///< unlinked: unstressed contact distance r0
   std::vector<std::uint8_t> state;    ///< PairState
