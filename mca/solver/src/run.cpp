@@ -88,8 +88,16 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   io::Progress progress("cermet-mca " + scenario.name(), opt.quiet);
   std::string stop_reason = "scenario finished";
   long last_row = 0, last_snapshot = 0;
+  // Time outside the solver's step: energy checks, observation, series rows, snapshots, progress
+  // and the final files (the "output" phase of the timing report).
+  double output_s = 0;
+  auto output_start = std::chrono::steady_clock::now();
+  const auto output_since = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - output_start).count();
+  };
   while (true) {
     solver.run_steps(chunk);
+    output_start = std::chrono::steady_clock::now();
     solver.update_energy();  // NaN / blow-up → io::NumericalError
     std::vector<double> values = scenario.observe(solver);
     const bool done = scenario.finished(solver);
@@ -111,6 +119,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
     std::snprintf(detail, sizeof detail, "t = %.4g us, %s", solver.time_s() * 1e6,
                   scenario.status(solver).c_str());
     progress.update(scenario.progress(solver), detail);
+    output_s += output_since();
     if (done) break;
     if (solver.time_s() >= time_limit) {
       stop_reason = config.end_time_s > 0 ? "mca.end_time_us reached"
@@ -122,6 +131,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
       break;
     }
   }
+  output_start = std::chrono::steady_clock::now();
   progress.finish(scenario.status(solver));
   if (snaps) {
     snaps->write(solver, "final");
@@ -131,7 +141,11 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   series.close();
   write_breaks_csv(solver, out.file("breaks.csv"));
   scenario.write_outputs(solver, out);
-  if (!opt.quiet) std::fprintf(stderr, "%s", solver.timing_report().c_str());
+  output_s += output_since();
+  if (!opt.quiet)
+    std::fprintf(stderr,
+                 "%s  %-12s %9.3f s  (outside the step: energy checks, series, snapshots)\n",
+                 solver.timing_report().c_str(), "output", output_s);
 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -164,7 +178,8 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
         {"loop_time_s", loop_s},
         {"automaton_steps_per_s",
          loop_s > 0 ? double(solver.step_count()) * double(model.automaton_count()) / loop_s : 0.0},
-        {"phase_seconds", phases}}}};
+        {"phase_seconds", phases},
+        {"output_s", output_s}}}};
 }
 
 }  // namespace cermet::mca

@@ -149,18 +149,36 @@ struct PairElasticState {
   double energy_J_per_m;  ///< S·G_i·G_j·(e² + l²)/Q
 };
 
+/// The terms of the pair potential that depend on the pair's geometry and materials only, with
+/// one division: the plastic-work bookkeeping evaluates two states of one pair per step.
+class PairEnergyForm {
+ public:
+  PairEnergyForm(const KernelMaterial& mi, const KernelMaterial& mj, double qi, double qj,
+                 double S) {
+    const double gi = mi.shear_modulus_Pa, gj = mj.shear_modulus_Pa;
+    const double Q = qi * gj + qj * gi;
+    const double inv_Q = 1.0 / Q;
+    inv_k_ = 0.5 * Q * mi.inv_shear_modulus * mj.inv_shear_modulus;
+    ci_ = mi.mean_coupling * qi * gj * inv_Q;
+    cj_ = mj.mean_coupling * qj * gi * inv_Q;
+    scale_ = S * gi * gj * inv_Q;
+  }
+  PairElasticState state(double sigma, double tau, double mean_i, double mean_j) const {
+    PairElasticState st;
+    st.elongation_m = (sigma - (ci_ * mean_i + cj_ * mean_j)) * inv_k_;
+    st.slip_m = tau * inv_k_;
+    st.energy_J_per_m = scale_ * (st.elongation_m * st.elongation_m + st.slip_m * st.slip_m);
+    return st;
+  }
+
+ private:
+  double inv_k_, ci_, cj_, scale_;  // 1/k = Q/(2·G_i·G_j), B = c_i·σm_i + c_j·σm_j, S·G_i·G_j/Q
+};
+
 inline PairElasticState pair_elastic_state(const KernelMaterial& mi, const KernelMaterial& mj,
                                            double qi, double qj, double sigma, double tau,
                                            double mean_i, double mean_j, double S) {
-  const double gi = mi.shear_modulus_Pa, gj = mj.shear_modulus_Pa;
-  const double Q = qi * gj + qj * gi;
-  const double B = (mi.mean_coupling * mean_i * qi * gj + mj.mean_coupling * mean_j * qj * gi) / Q;
-  const double k = 2.0 * gi * gj / Q;
-  PairElasticState st;
-  st.elongation_m = (sigma - B) / k;
-  st.slip_m = tau / k;
-  st.energy_J_per_m = S * gi * gj * (st.elongation_m * st.elongation_m + st.slip_m * st.slip_m) / Q;
-  return st;
+  return PairEnergyForm(mi, mj, qi, qj, S).state(sigma, tau, mean_i, mean_j);
 }
 
 /// Volumetric part of the potential of one automaton, ½·Ω·D·σ_mean²/K_eff.
@@ -602,15 +620,12 @@ void Solver::step_impl() {
               if (a.yielded[j])
                 mean_j_before += (2.0 / 3.0) * a.ret_centre[j] * (1.0 - a.ret_centre_scale[j]);
             }
-            const double u_before =
-                pair_elastic_state(mi, mj, qi, qj, sg, tu, mean_i_before, mean_j_before, S)
-                    .energy_J_per_m;
+            const PairEnergyForm form(mi, mj, qi, qj, S);
+            const double u_before = form.state(sg, tu, mean_i_before, mean_j_before).energy_J_per_m;
             sg = (wi * si + wj * sj) * inv;
             tu = (wi * ti + wj * tj) * inv;
             p.plastic_work[k] +=
-                u_before -
-                pair_elastic_state(mi, mj, qi, qj, sg, tu, a.mean_stress[i], a.mean_stress[j], S)
-                    .energy_J_per_m;
+                u_before - form.state(sg, tu, a.mean_stress[i], a.mean_stress[j]).energy_J_per_m;
           }
         }
         if constexpr (Flags::fracture) {
