@@ -582,29 +582,64 @@ void Solver::step_impl() {
     const auto [b, e] = chunk_pairs(chunk);
     auto& events = chunk_breaks_[chunk];
     events.clear();
+    // Raw pointers: the event push_back below would otherwise make GCC reload every array's
+    // data pointer on each iteration.
+    auto* const a_material = a.material.data();
+    auto* const a_mean_stress = a.mean_stress.data();
+    auto* const a_ref_x = a.ref_x.data();
+    auto* const a_ref_y = a.ref_y.data();
+    auto* const a_ret_centre = a.ret_centre.data();
+    auto* const a_ret_centre_scale = a.ret_centre_scale.data();
+    auto* const a_ret_dev_scale = a.ret_dev_scale.data();
+    auto* const a_sxx = a.sxx.data();
+    auto* const a_sxy = a.sxy.data();
+    auto* const a_syy = a.syy.data();
+    auto* const a_szz = a.szz.data();
+    auto* const a_ux = a.ux.data();
+    auto* const a_uy = a.uy.data();
+    auto* const a_yielded = a.yielded.data();
+    auto* const p_compressive_strength_Pa = p.compressive_strength_Pa.data();
+    auto* const p_contact_gap_m = p.contact_gap_m.data();
+    auto* const p_dl = p.dl.data();
+    auto* const p_fx = p.fx.data();
+    auto* const p_fy = p.fy.data();
+    auto* const p_i = p.i.data();
+    auto* const p_j = p.j.data();
+    auto* const p_nx = p.nx.data();
+    auto* const p_ny = p.ny.data();
+    auto* const p_plastic_work = p.plastic_work.data();
+    auto* const p_q_i = p.q_i.data();
+    auto* const p_q_j = p.q_j.data();
+    auto* const p_sigma = p.sigma.data();
+    auto* const p_state = p.state.data();
+    auto* const p_strength_ratio = p.strength_ratio.data();
+    auto* const p_tau = p.tau.data();
+    auto* const p_torque_i = p.torque_i.data();
+    auto* const p_torque_j = p.torque_j.data();
+    auto* const p_type = p.type.data();
     for (std::size_t k = b; k < e; ++k) {
-      const std::uint32_t i = p.i[k], j = p.j[k];
-      const KernelMaterial& mi = mat[a.material[i]];
-      const KernelMaterial& mj = mat[a.material[j]];
-      const double qi = p.q_i[k], qj = p.q_j[k];
-      double sg = p.sigma[k], tu = p.tau[k];
-      bool linked = p.state[k] == std::uint8_t(PairState::Linked);
+      const std::uint32_t i = p_i[k], j = p_j[k];
+      const KernelMaterial& mi = mat[a_material[i]];
+      const KernelMaterial& mj = mat[a_material[j]];
+      const double qi = p_q_i[k], qj = p_q_j[k];
+      double sg = p_sigma[k], tu = p_tau[k];
+      bool linked = p_state[k] == std::uint8_t(PairState::Linked);
       if (linked) {
         if constexpr (Flags::plastic) {
-          if (a.yielded[i] | a.yielded[j]) {
+          if (a_yielded[i] | a_yielded[j]) {
             // Each side takes its automaton's return; the pair force is the series (compliance-
             // weighted) combination: with one side relaxing plastically at fixed pair length,
             // the common force drops by that side's share of the compliance q/G.
             double si = sg, ti = tu, sj = sg, tj = tu;
-            if (a.yielded[i]) {
-              const double c = a.ret_centre[i];
-              si = c * a.ret_centre_scale[i] + (sg - c) * a.ret_dev_scale[i];
-              ti = tu * a.ret_dev_scale[i];
+            if (a_yielded[i]) {
+              const double c = a_ret_centre[i];
+              si = c * a_ret_centre_scale[i] + (sg - c) * a_ret_dev_scale[i];
+              ti = tu * a_ret_dev_scale[i];
             }
-            if (a.yielded[j]) {
-              const double c = a.ret_centre[j];
-              sj = c * a.ret_centre_scale[j] + (sg - c) * a.ret_dev_scale[j];
-              tj = tu * a.ret_dev_scale[j];
+            if (a_yielded[j]) {
+              const double c = a_ret_centre[j];
+              sj = c * a_ret_centre_scale[j] + (sg - c) * a_ret_dev_scale[j];
+              tj = tu * a_ret_dev_scale[j];
             }
             const double wi = qi * mi.inv_shear_modulus, wj = qj * mj.inv_shear_modulus;
             const double inv = 1.0 / (wi + wj);
@@ -613,62 +648,62 @@ void Solver::step_impl() {
             // borders an elastic one and only part of its return reaches the bond).
             // Before the return the automata had their pre-return σ_mean (plane stress lowers it
             // with the centre mode: see the automata phase).
-            double mean_i_before = a.mean_stress[i], mean_j_before = a.mean_stress[j];
+            double mean_i_before = a_mean_stress[i], mean_j_before = a_mean_stress[j];
             if constexpr (!Flags::plane_strain) {
-              if (a.yielded[i])
-                mean_i_before += (2.0 / 3.0) * a.ret_centre[i] * (1.0 - a.ret_centre_scale[i]);
-              if (a.yielded[j])
-                mean_j_before += (2.0 / 3.0) * a.ret_centre[j] * (1.0 - a.ret_centre_scale[j]);
+              if (a_yielded[i])
+                mean_i_before += (2.0 / 3.0) * a_ret_centre[i] * (1.0 - a_ret_centre_scale[i]);
+              if (a_yielded[j])
+                mean_j_before += (2.0 / 3.0) * a_ret_centre[j] * (1.0 - a_ret_centre_scale[j]);
             }
             const PairEnergyForm form(mi, mj, qi, qj, S);
             const double u_before = form.state(sg, tu, mean_i_before, mean_j_before).energy_J_per_m;
             sg = (wi * si + wj * sj) * inv;
             tu = (wi * ti + wj * tj) * inv;
-            p.plastic_work[k] +=
-                u_before - form.state(sg, tu, a.mean_stress[i], a.mean_stress[j]).energy_J_per_m;
+            p_plastic_work[k] +=
+                u_before - form.state(sg, tu, a_mean_stress[i], a_mean_stress[j]).energy_J_per_m;
           }
         }
         if constexpr (Flags::fracture) {
           // Contact-point tensor interpolated between the automata (physics.md §7).
           const double f = qi / (qi + qj);
-          mixture::PlaneStress3 c{a.sxx[i] + (a.sxx[j] - a.sxx[i]) * f,
-                                  a.syy[i] + (a.syy[j] - a.syy[i]) * f,
-                                  a.sxy[i] + (a.sxy[j] - a.sxy[i]) * f,
-                                  Flags::plane_strain ? a.szz[i] + (a.szz[j] - a.szz[i]) * f : 0.0};
-          if (mixture::drucker_prager_exceeded(c, p.strength_ratio[k],
-                                               p.compressive_strength_Pa[k])) {
+          mixture::PlaneStress3 c{a_sxx[i] + (a_sxx[j] - a_sxx[i]) * f,
+                                  a_syy[i] + (a_syy[j] - a_syy[i]) * f,
+                                  a_sxy[i] + (a_sxy[j] - a_sxy[i]) * f,
+                                  Flags::plane_strain ? a_szz[i] + (a_szz[j] - a_szz[i]) * f : 0.0};
+          if (mixture::drucker_prager_exceeded(c, p_strength_ratio[k],
+                                               p_compressive_strength_Pa[k])) {
             BreakEvent ev;
             ev.time_s = time_s_ + dt;
             ev.pair = std::uint32_t(k);
             ev.i = i;
             ev.j = j;
-            ev.type = p.type[k];
+            ev.type = p_type[k];
             ev.cause = BreakCause::DruckerPrager;
             ev.sigma_Pa = sg;
             ev.tau_Pa = tu;
             events.push_back(ev);
             linked = false;
-            p.state[k] = std::uint8_t(PairState::Unlinked);
+            p_state[k] = std::uint8_t(PairState::Unlinked);
             const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
             // Unstressed contact distance such that a compressed bond keeps its normal force.
-            p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
+            p_contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
           }
         }
       }
       if (!linked) {
         if (contact) {
           // Compression only, from the geometry (the q's are frozen once unlinked).
-          const double Dx = (a.ref_x[j] - a.ref_x[i]) + (a.ux[j] - a.ux[i]);
-          const double Dy = (a.ref_y[j] - a.ref_y[i]) + (a.uy[j] - a.uy[i]);
+          const double Dx = (a_ref_x[j] - a_ref_x[i]) + (a_ux[j] - a_ux[i]);
+          const double Dy = (a_ref_y[j] - a_ref_y[i]) + (a_uy[j] - a_uy[i]);
           const double dist = std::sqrt(Dx * Dx + Dy * Dy);
-          const double r0 = p.contact_gap_m[k];
+          const double r0 = p_contact_gap_m[k];
           const double gap = dist - r0;
           if (gap < 0) {
             const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
             sg = mc * gap / r0;
             if (mu > 0) {
               const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
-              tu += 2.0 * g * p.dl[k] / r0;
+              tu += 2.0 * g * p_dl[k] / r0;
               const double cap = mu * std::abs(sg);
               tu = std::clamp(tu, -cap, cap);
             } else {
@@ -683,14 +718,14 @@ void Solver::step_impl() {
           tu = 0.0;
         }
       }
-      p.sigma[k] = sg;
-      p.tau[k] = tu;
-      const double nx = p.nx[k], ny = p.ny[k];
-      p.fx[k] = S * (sg * nx - tu * ny);
-      p.fy[k] = S * (sg * ny + tu * nx);
+      p_sigma[k] = sg;
+      p_tau[k] = tu;
+      const double nx = p_nx[k], ny = p_ny[k];
+      p_fx[k] = S * (sg * nx - tu * ny);
+      p_fy[k] = S * (sg * ny + tu * nx);
       if constexpr (Flags::rotation) {
-        p.torque_i[k] = qi * S * tu;
-        p.torque_j[k] = qj * S * tu;
+        p_torque_i[k] = qi * S * tu;
+        p_torque_j[k] = qj * S * tu;
       }
     }
   };
