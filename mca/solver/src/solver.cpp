@@ -527,14 +527,29 @@ void Solver::step_impl() {
   const auto stage_automata = [&](std::size_t chunk) {
     const auto [b, e] = chunk_automata(chunk);
     averaged_stress(a, p, *six_, b, e, face_over_area);  // the elastic trial
+    // Raw pointers: the return-map call would otherwise make GCC reload them per automaton.
+    auto* const a_eq_plastic_strain = a.eq_plastic_strain.data();
+    auto* const a_failed = a.failed.data();
+    auto* const a_material = a.material.data();
+    auto* const a_mean_increment = a.mean_increment.data();
+    auto* const a_mean_stress = a.mean_stress.data();
+    auto* const a_plastic_work = a.plastic_work.data();
+    auto* const a_ret_centre = a.ret_centre.data();
+    auto* const a_ret_centre_scale = a.ret_centre_scale.data();
+    auto* const a_ret_dev_scale = a.ret_dev_scale.data();
+    auto* const a_sxx = a.sxx.data();
+    auto* const a_sxy = a.sxy.data();
+    auto* const a_syy = a.syy.data();
+    auto* const a_szz = a.szz.data();
+    auto* const a_yielded = a.yielded.data();
     for (std::size_t i = b; i < e; ++i) {
-      const KernelMaterial& mi = mat[a.material[i]];
-      a.mean_stress[i] += a.mean_increment[i];
-      if constexpr (Flags::plane_strain) a.szz[i] += mi.mean_coupling * a.mean_increment[i];
-      mixture::PlaneStress3 t{a.sxx[i], a.syy[i], a.sxy[i], Flags::plane_strain ? a.szz[i] : 0.0};
-      a.yielded[i] = 0;
+      const KernelMaterial& mi = mat[a_material[i]];
+      a_mean_stress[i] += a_mean_increment[i];
+      if constexpr (Flags::plane_strain) a_szz[i] += mi.mean_coupling * a_mean_increment[i];
+      mixture::PlaneStress3 t{a_sxx[i], a_syy[i], a_sxy[i], Flags::plane_strain ? a_szz[i] : 0.0};
+      a_yielded[i] = 0;
       if constexpr (Flags::plastic) {
-        if (mi.plastic && !a.failed[i]) {
+        if (mi.plastic && !a_failed[i]) {
           mixture::J2Parameters jp;
           jp.shear_modulus_Pa = mi.shear_modulus_Pa;
           jp.youngs_modulus_Pa = mi.youngs_modulus_Pa;
@@ -542,37 +557,37 @@ void Solver::step_impl() {
           jp.initial_yield_Pa = mi.initial_yield_Pa;
           jp.hardening_modulus_Pa = mi.hardening_modulus_Pa;
           const mixture::ReturnMapResult r =
-              Flags::plane_strain ? mixture::radial_return_3d(t, a.eq_plastic_strain[i], jp)
-                                  : mixture::plane_stress_return(t, a.eq_plastic_strain[i], jp);
+              Flags::plane_strain ? mixture::radial_return_3d(t, a_eq_plastic_strain[i], jp)
+                                  : mixture::plane_stress_return(t, a_eq_plastic_strain[i], jp);
           if (r.yielded) {
-            a.yielded[i] = 1;
-            a.ret_centre[i] = r.centre;
-            a.ret_centre_scale[i] = r.centre_scale;
-            a.ret_dev_scale[i] = r.deviator_scale;
+            a_yielded[i] = 1;
+            a_ret_centre[i] = r.centre;
+            a_ret_centre_scale[i] = r.centre_scale;
+            a_ret_dev_scale[i] = r.deviator_scale;
             t = mixture::apply_return(t, r, !Flags::plane_strain);
             if constexpr (Flags::plane_strain) {
-              a.szz[i] = t.zz;
+              a_szz[i] = t.zz;
             } else {
               // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it;
               // the volumetric energy this releases is plastic work.
-              const double before = volumetric_energy(mi, a.mean_stress[i], area);
-              a.mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
-              a.plastic_work[i] += before - volumetric_energy(mi, a.mean_stress[i], area);
+              const double before = volumetric_energy(mi, a_mean_stress[i], area);
+              a_mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
+              a_plastic_work[i] += before - volumetric_energy(mi, a_mean_stress[i], area);
             }
             const double dep = r.plastic_strain_increment;
-            a.eq_plastic_strain[i] += dep;
+            a_eq_plastic_strain[i] += dep;
             // End of the response function: the automaton loses its bonds — a fracture
             // effect: with fracture off it hardens on past ε_u (no bond ever breaks).
             if constexpr (Flags::fracture)
-              if (a.eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
+              if (a_eq_plastic_strain[i] + r.final_intensity / mi.youngs_modulus_Pa >=
                   mi.ultimate_strain)
-                a.failed[i] = 1;
+                a_failed[i] = 1;
           }
         }
       }
-      a.sxx[i] = t.xx;
-      a.syy[i] = t.yy;
-      a.sxy[i] = t.xy;
+      a_sxx[i] = t.xx;
+      a_syy[i] = t.yy;
+      a_sxy[i] = t.xy;
     }
   };
 
