@@ -8,17 +8,9 @@ namespace cermet::fe {
 
 namespace {
 
-mixture::J2Parameters j2_parameters(const PointMaterial& m) {
-  mixture::J2Parameters p;
-  p.shear_modulus_Pa = m.shear_modulus_Pa;
-  p.youngs_modulus_Pa = m.youngs_modulus_Pa;
-  p.poisson_ratio = m.poisson_ratio;
-  p.initial_yield_Pa = m.initial_yield_Pa;
-  p.hardening_modulus_Pa = m.hardening_modulus_Pa;
-  return p;
+mixture::PlaneStress3 to_plane_stress3(const Mandel4& s) {
+  return {s[0], s[1], s[3] / kSqrt2, s[2]};
 }
-
-mixture::PlaneStress3 to_plane_stress3(const Mandel4& s) { return {s[0], s[1], s[3] / kSqrt2, s[2]}; }
 Mandel4 to_mandel(const mixture::PlaneStress3& s) { return {s.xx, s.yy, s.zz, kSqrt2 * s.xy}; }
 
 /// 3×3 inverse of the in-plane Mandel block (xx, yy, √2xy).
@@ -41,7 +33,8 @@ std::array<std::array<double, 3>, 3> inverse3(const std::array<std::array<double
 
 constexpr int kInPlane[3] = {0, 1, 3};  // Mandel slots of xx, yy, √2xy
 
-PointResponse update_3d(const PointMaterial& m, const Mandel4& strain, const PointState& committed) {
+PointResponse update_3d(const PointMaterial& m, const Mandel4& strain,
+                        const PointState& committed) {
   PointResponse out;
   const double G = m.shear_modulus_Pa, lambda = m.lame_lambda_Pa, E = m.youngs_modulus_Pa,
                nu = m.poisson_ratio;
@@ -56,7 +49,8 @@ PointResponse update_3d(const PointMaterial& m, const Mandel4& strain, const Poi
   if (!m.plastic) return out;
 
   const auto trial3 = to_plane_stress3(trial);
-  const auto r = mixture::radial_return_3d(trial3, committed.eq_plastic_strain, j2_parameters(m));
+  const auto r =
+      mixture::radial_return_3d(trial3, committed.eq_plastic_strain, mixture::j2_parameters_of(m));
   if (!r.yielded) return out;
   out.yielded = true;
   out.stress = to_mandel(mixture::apply_return(trial3, r, false));
@@ -99,7 +93,8 @@ PointResponse update_plane_stress(const PointMaterial& m, const Mandel4& strain,
   if (!m.plastic) return out;
 
   const auto trial3 = to_plane_stress3(trial);
-  const auto r = mixture::plane_stress_return(trial3, committed.eq_plastic_strain, j2_parameters(m));
+  const auto r = mixture::plane_stress_return(trial3, committed.eq_plastic_strain,
+                                              mixture::j2_parameters_of(m));
   if (!r.yielded) return out;
   out.yielded = true;
   out.stress = to_mandel(mixture::apply_return(trial3, r, true));

@@ -25,6 +25,7 @@ KernelMaterial make_kernel_material(const mixture::Material& m, scene::PlaneMode
   k.ultimate_strain = m.ultimate_strain;
   k.tic_fraction = tic_fraction;
   k.sound_speed_m_per_s = m.sound_speed_m_per_s();
+  k.j2 = mixture::j2_parameters_of(k);
   return k;
 }
 

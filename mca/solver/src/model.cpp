@@ -68,7 +68,6 @@ std::size_t Model::memory_bytes() const {
                         &a.plastic_work,
                         &a.damping_work,
                         &a.shear_Pa,
-                        &a.inv_shear,
                         &a.mean_coupling,
                         &a.mean_factor})
     add(*v);

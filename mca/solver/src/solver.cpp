@@ -268,7 +268,6 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
   for (std::size_t i = 0; i < n; ++i) {
     const KernelMaterial& km = model_.materials[a.material[i]];
     a.shear_Pa[i] = km.shear_modulus_Pa;
-    a.inv_shear[i] = km.inv_shear_modulus;
     a.mean_coupling[i] = km.mean_coupling;
     a.mean_factor[i] = km.mean_modulus_Pa * face_over_area;
     if (a.motion[i] & (kPrescribedX | kPrescribedY)) prescribed_.push_back(std::uint32_t(i));
@@ -363,26 +362,34 @@ void Solver::step_impl() {
     cylinder_travel_since_rebuild_ += fastest_cylinder_move;
   }
 
+  // Half kick of the translation with the forces in a.fx, a.fy (velocity Verlet, both halves of
+  // the step); prescribed components take their ramped velocity lf·v_prescribed, and damping's
+  // share of the kinetic energy is booked as damping work.
+  const auto half_kick_translation = [&](std::size_t i, double lf) {
+    const std::uint8_t mo = a.motion[i];
+    double vx =
+        (mo & kPrescribedX) ? a.prescribed_vx[i] * lf : a.vx[i] + half_dt * a.fx[i] * a.inv_mass[i];
+    double vy =
+        (mo & kPrescribedY) ? a.prescribed_vy[i] * lf : a.vy[i] + half_dt * a.fy[i] * a.inv_mass[i];
+    if (eff.damping) {
+      const double ke0 = vx * vx + vy * vy;
+      if (!(mo & kPrescribedX)) vx *= damp;
+      if (!(mo & kPrescribedY)) vy *= damp;
+      a.damping_work[i] += 0.5 * a.mass[i] * (ke0 - vx * vx - vy * vy);
+    }
+    a.vx[i] = vx;
+    a.vy[i] = vy;
+  };
+
   // -- drift: half kick with last step's forces, then move --------------------------------------
   const auto stage_drift = [&](std::size_t chunk) {
     const auto [b, e] = chunk_automata(chunk);
     for (std::size_t i = b; i < e; ++i) {
-      const std::uint8_t mo = a.motion[i];
-      double vx = (mo & kPrescribedX) ? a.prescribed_vx[i] * lf_mid
-                                      : a.vx[i] + half_dt * a.fx[i] * a.inv_mass[i];
-      double vy = (mo & kPrescribedY) ? a.prescribed_vy[i] * lf_mid
-                                      : a.vy[i] + half_dt * a.fy[i] * a.inv_mass[i];
+      half_kick_translation(i, lf_mid);
+      const double vx = a.vx[i], vy = a.vy[i];
       double w = 0;
       if constexpr (Flags::rotation)
-        if (!(mo & kFixedSpin)) w = a.omega[i] + half_dt * a.torque[i] * a.inv_inertia[i];
-      if (eff.damping) {
-        const double ke0 = vx * vx + vy * vy;
-        if (!(mo & kPrescribedX)) vx *= damp;
-        if (!(mo & kPrescribedY)) vy *= damp;
-        a.damping_work[i] += 0.5 * a.mass[i] * (ke0 - vx * vx - vy * vy);
-      }
-      a.vx[i] = vx;
-      a.vy[i] = vy;
+        if (!(a.motion[i] & kFixedSpin)) w = a.omega[i] + half_dt * a.torque[i] * a.inv_inertia[i];
       a.omega[i] = w;
       a.dx_step[i] = vx * dt;
       a.dy_step[i] = vy * dt;
@@ -550,15 +557,9 @@ void Solver::step_impl() {
       a_yielded[i] = 0;
       if constexpr (Flags::plastic) {
         if (mi.plastic && !a_failed[i]) {
-          mixture::J2Parameters jp;
-          jp.shear_modulus_Pa = mi.shear_modulus_Pa;
-          jp.youngs_modulus_Pa = mi.youngs_modulus_Pa;
-          jp.poisson_ratio = mi.poisson_ratio;
-          jp.initial_yield_Pa = mi.initial_yield_Pa;
-          jp.hardening_modulus_Pa = mi.hardening_modulus_Pa;
           const mixture::ReturnMapResult r =
-              Flags::plane_strain ? mixture::radial_return_3d(t, a_eq_plastic_strain[i], jp)
-                                  : mixture::plane_stress_return(t, a_eq_plastic_strain[i], jp);
+              Flags::plane_strain ? mixture::radial_return_3d(t, a_eq_plastic_strain[i], mi.j2)
+                                  : mixture::plane_stress_return(t, a_eq_plastic_strain[i], mi.j2);
           if (r.yielded) {
             a_yielded[i] = 1;
             a_ret_centre[i] = r.centre;
@@ -886,9 +887,10 @@ void Solver::step_impl() {
       const double* __restrict pfy = p.fy.data();
       const double* __restrict ti = p.torque_i.data();
       const double* __restrict tj = p.torque_j.data();
-      double* __restrict afx = a.fx.data();
-      double* __restrict afy = a.fy.data();
-      double* __restrict atq = a.torque.data();
+      // Not restrict: the kick below reads the same arrays through a.fx, a.fy.
+      double* afx = a.fx.data();
+      double* afy = a.fy.data();
+      double* atq = a.torque.data();
 #pragma GCC ivdep
       for (std::size_t i = b; i < e; ++i) {
         double fx = 0, fy = 0, tq = 0;
@@ -922,21 +924,9 @@ void Solver::step_impl() {
             if constexpr (Flags::rotation) atq[i] += ct.torque[c];
           }
       for (std::size_t i = b; i < e; ++i) {
-        const std::uint8_t mo = a.motion[i];
-        double vx = (mo & kPrescribedX) ? a.prescribed_vx[i] * lf_new
-                                        : a.vx[i] + half_dt * afx[i] * a.inv_mass[i];
-        double vy = (mo & kPrescribedY) ? a.prescribed_vy[i] * lf_new
-                                        : a.vy[i] + half_dt * afy[i] * a.inv_mass[i];
-        if (eff.damping) {
-          const double ke0 = vx * vx + vy * vy;
-          if (!(mo & kPrescribedX)) vx *= damp;
-          if (!(mo & kPrescribedY)) vy *= damp;
-          a.damping_work[i] += 0.5 * a.mass[i] * (ke0 - vx * vx - vy * vy);
-        }
-        a.vx[i] = vx;
-        a.vy[i] = vy;
+        half_kick_translation(i, lf_new);
         if constexpr (Flags::rotation)
-          if (!(mo & kFixedSpin)) a.omega[i] += half_dt * atq[i] * a.inv_inertia[i];
+          if (!(a.motion[i] & kFixedSpin)) a.omega[i] += half_dt * atq[i] * a.inv_inertia[i];
       }
     });
   }

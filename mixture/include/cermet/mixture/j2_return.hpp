@@ -21,6 +21,19 @@ struct J2Parameters {
   double hardening_modulus_Pa = 0;  ///< H
 };
 
+/// The J2 parameters of a material record with members of the same names (the FE quadrature-point
+/// material, the MCA kernel material): one place that knows which five constants the return needs.
+template <class MaterialRecord>
+J2Parameters j2_parameters_of(const MaterialRecord& m) {
+  J2Parameters p;
+  p.shear_modulus_Pa = m.shear_modulus_Pa;
+  p.youngs_modulus_Pa = m.youngs_modulus_Pa;
+  p.poisson_ratio = m.poisson_ratio;
+  p.initial_yield_Pa = m.initial_yield_Pa;
+  p.hardening_modulus_Pa = m.hardening_modulus_Pa;
+  return p;
+}
+
 struct ReturnMapResult {
   bool yielded = false;
   double centre = 0;

@@ -5,6 +5,7 @@
 //   Δσ_mean = K_eff·(1/Ω)·Σ_j S·q·Δε, K_eff = E/(3(1−ν)) in plane stress, K in plane strain.
 // The papers print D = 1 − 2G/K; with the ordinary bulk modulus that does not reproduce Hooke's
 // law (the patch test fails), 3ν/(1+ν) does, in both plane stress and plane strain.
+#include "cermet/mixture/j2_return.hpp"
 #include "cermet/mixture/material.hpp"
 #include "cermet/scene/specimen.hpp"
 
@@ -23,7 +24,8 @@ struct KernelMaterial {
   double hardening_modulus_Pa = 0;  ///< H
   double ultimate_strain = 0;       ///< +inf: no limit
   bool plastic = false;
-  double tic_fraction = 0;  ///< c of the automata that use it (for pair rules)
+  mixture::J2Parameters j2;  ///< the five constants above the return map takes, built once
+  double tic_fraction = 0;   ///< c of the automata that use it (for pair rules)
 
   /// P-wave speed sqrt((K + 4G/3)/ρ), the 3D value physics.md §8 takes for c_max.
   double sound_speed_m_per_s = 0;

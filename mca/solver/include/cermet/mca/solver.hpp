@@ -123,7 +123,6 @@ class Solver {
   std::vector<double> stage_s_;      ///< per thread and stage, seconds of the current sweep
   std::unique_ptr<Wavefront> wavefront_;
   std::vector<std::uint32_t> ext_touched_;  ///< automata a cylinder pushes this step (sorted)
-  std::vector<double> scratch_;
   bool any_plastic_ = false;
   bool contacts_dirty_ = true;
   double cylinder_travel_since_rebuild_ = 0;
