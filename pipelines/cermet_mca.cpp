@@ -101,8 +101,8 @@ int main(int argc, char** argv) {
     d.add_options()("bench", "measure automaton-steps per second (elastic and full physics)")(
         "bench-steps", po::value<long>()->default_value(1000), "steps per --bench case")(
         "sweep-chunk", po::value<long>()->default_value(512),
-        "automata per chunk of the fused time-step sweep, at least (speed only: results do not "
-        "depend on it)");
+        "automata per chunk of the fused time-step sweep, at least (speed only: the scalar solver "
+        "gives bitwise the same results for any value)");
   };
   program.body = run;
   return cli::run_program(program, argc, argv);

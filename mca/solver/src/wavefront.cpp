@@ -74,7 +74,7 @@ void Wavefront::run(const std::vector<WavefrontStage>& stages, std::size_t chunk
     for (int b = 1; b < used; ++b) {
       const long B = range_begin(b);
       sweep(
-          stages, hi_, B - hi_max, B + lo_max + hi_max, [&](std::size_t k) { return B - hi_[k]; },
+          stages, hi_, B, B + lo_max + hi_max - 1, [&](std::size_t k) { return B - hi_[k]; },
           [&](std::size_t k) { return B + lo_[k]; }, seconds);
     }
   }
