@@ -5,6 +5,7 @@ add_library(cermet_study STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/study/table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/execute.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/convergence.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/study/rate.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/plots.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_session.cpp)
 target_include_directories(cermet_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

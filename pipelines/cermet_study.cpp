@@ -4,7 +4,11 @@
 //                per run, mean and spread over seeds per point, the Fig. 6 plots;
 //   convergence  one scene at several automaton sizes and time-step safety factors: each run's
 //                error against the finest and its wall time, and the cheapest setting within a
-//                tolerance.
+//                tolerance;
+//   rate         one bending scene at several mandrel speeds × the other varied keys: each
+//                metric's change from the slowest speed against the seed spread, the kinetic-to-
+//                external-work ratio at the peak, the elastic load curve's linearity, and the
+//                fastest speed that changes nothing beyond the spread.
 // Under `mpirun -np N` the ranks share the list of runs (static round-robin) and rank 0 writes the
 // tables; the runs are deterministic, so the tables equal the serial ones.
 //
@@ -30,6 +34,7 @@
 #include "study/mpi_session.hpp"
 #include "study/plan.hpp"
 #include "study/plots.hpp"
+#include "study/rate.hpp"
 #include "study/table.hpp"
 
 namespace {
@@ -215,7 +220,9 @@ int sweep(const cli::CommonOptions& opts, const io::Parameters& base, const po::
           const Context& ctx) {
   const auto start = std::chrono::steady_clock::now();
   study::MpiSession& mpi = *ctx.mpi;
-  reject_options(vm, "sweep", {"sizes", "safety", "tolerance", "cost", "reference-summary"});
+  reject_options(vm, "sweep",
+                 {"sizes", "safety", "tolerance", "cost", "reference-summary", "speeds",
+                  "spread-seeds", "no-elastic"});
   std::vector<Axis> axes;
   for (const auto& v : strings(vm, "vary"))
     axes.push_back(study::parse_axis("--vary", v, base.schema()));
@@ -295,7 +302,7 @@ int convergence(const cli::CommonOptions& opts, const io::Parameters& base,
                 const po::variables_map& vm, const Context& ctx) {
   const auto start = std::chrono::steady_clock::now();
   study::MpiSession& mpi = *ctx.mpi;
-  reject_options(vm, "convergence", {"seeds", "seed-list"});
+  reject_options(vm, "convergence", {"seeds", "seed-list", "speeds", "spread-seeds", "no-elastic"});
   std::vector<Axis> axes;
   if (vm.count("sizes"))
     axes.push_back(study::parse_axis(
@@ -406,6 +413,172 @@ int convergence(const cli::CommonOptions& opts, const io::Parameters& base,
   return code;
 }
 
+const std::vector<std::string> kRatePlots = {"rate.png", "rate.svg"};
+
+/// The speed axis, slowest first (the reference).
+Axis speed_axis(const po::variables_map& vm, const io::Parameters& base) {
+  if (!vm.count("speeds"))
+    throw io::InputError(io::input_message("command line", "--speeds", "missing",
+                                           "mandrel speeds in m/s, e.g. 0.4,1,2,4"));
+  Axis a = study::parse_axis(
+      "--speeds", "bending.velocity_m_per_s=" + vm["speeds"].as<std::string>(), base.schema());
+  std::stable_sort(
+      a.values.begin(), a.values.end(),
+      [](const std::string& x, const std::string& y) { return std::stod(x) < std::stod(y); });
+  if (a.values.size() < 2)
+    throw io::InputError(io::input_message("command line", "--speeds", "one speed",
+                                           "at least two speeds (the slowest is the reference)"));
+  return a;
+}
+
+int rate(const cli::CommonOptions& opts, const io::Parameters& base, const po::variables_map& vm,
+         const Context& ctx) {
+  const auto start = std::chrono::steady_clock::now();
+  study::MpiSession& mpi = *ctx.mpi;
+  reject_options(vm, "rate",
+                 {"sizes", "safety", "cost", "reference-summary", "seeds", "seed-list"});
+  if (base.text("scene.kind") != "bending")
+    throw io::InputError(io::input_message(base.origin("scene.kind"), "scene.kind",
+                                           "'" + base.text("scene.kind") + "'",
+                                           "bending (the rate study varies the mandrel speed)"));
+  std::vector<Axis> axes = {speed_axis(vm, base)};
+  for (const auto& v : strings(vm, "vary")) {
+    axes.push_back(study::parse_axis("--vary", v, base.schema()));
+    if (axes.back().key == axes[0].key)
+      throw io::InputError(io::input_message("command line", "--vary", axes.back().key,
+                                             "another key: --speeds sets the speeds"));
+  }
+  const int extra = vm["spread-seeds"].as<int>();
+  if (extra < 0 || extra > 100)
+    throw io::InputError(io::input_message(
+        "command line", "--spread-seeds", std::to_string(extra) + " is out of range", "0 ... 100"));
+  const double tolerance = vm["tolerance"].as<double>();
+  if (!(tolerance > 0 && tolerance < 10))
+    throw io::InputError(io::input_message("command line", "--tolerance",
+                                           std::to_string(tolerance) + " is out of range",
+                                           "(0, 10), a relative change"));
+  const long seed0 = base.integer("structure.seed");
+  const auto plan = study::make_plan(base.schema(), {opts.scene, opts.overrides, axes, {seed0}});
+  // The seed spread at the fastest speed: extra structure seeds after the scene's own.
+  std::vector<study::PlannedRun> spread_plan;
+  if (extra > 0) {
+    std::vector<Axis> spread_axes = axes;
+    spread_axes[0].values = {axes[0].values.back()};
+    std::vector<long> seeds;
+    for (long s = 1; long(seeds.size()) < extra; ++s)
+      if (s != seed0) seeds.push_back(s);
+    spread_plan = study::make_plan(base.schema(), {opts.scene, opts.overrides, spread_axes, seeds});
+  }
+  // The elastic load curve at each speed (and start mode, when varied): plasticity and fracture
+  // off, to 1 degree — what is left of its non-linearity is inertia.
+  std::vector<Axis> elastic_axes = {axes[0]};
+  for (const auto& a : axes)
+    if (a.key == "bending.start") elastic_axes.push_back(a);
+  std::vector<std::string> elastic_overrides = opts.overrides;
+  for (const char* o :
+       {"effects.plasticity=false", "effects.fracture=false", "bending.max_angle_deg=1.05"})
+    elastic_overrides.emplace_back(o);
+  std::vector<study::PlannedRun> elastic_plan;
+  if (!vm.count("no-elastic"))
+    elastic_plan =
+        study::make_plan(base.schema(), {opts.scene, elastic_overrides, elastic_axes, {seed0}});
+
+  if (mpi.rank() == 0) {
+    retire_old_summary(opts.out);
+    if (!ctx.quiet)
+      std::fprintf(stderr,
+                   "%s: rate study of %zu + %zu spread + %zu elastic runs into %s on %d rank%s\n",
+                   kProgram, plan.size(), spread_plan.size(), elastic_plan.size(), opts.out.c_str(),
+                   mpi.size(), mpi.size() == 1 ? "" : "s");
+  }
+  const int ranks = mpi.size();
+  const auto eo = execute_options(opts, vm, ctx);
+  const auto records = study::execute_plan(plan, opts.out, eo, mpi);
+  const auto spread_records = study::execute_plan(spread_plan, opts.out / "spread", eo, mpi);
+  const auto elastic_records = study::execute_plan(elastic_plan, opts.out / "elastic", eo, mpi);
+  mpi.finalize();
+  if (mpi.rank() != 0) return io::kExitOk;
+
+  const json ev =
+      study::evaluate_rate(axes, records, spread_records, std::size_t(extra), tolerance);
+  json elastic = json::array();
+  for (const auto& r : elastic_records) {
+    json row = {{"run_dir", "elastic/" + r["run_dir"].get<std::string>()}, {"status", r["status"]}};
+    for (std::size_t a = 0; a < elastic_axes.size(); ++a) row[elastic_axes[a].key] = r["values"][a];
+    for (const char* d :
+         {"load_linearity_r2", "load_linearity_max_deviation", "kinetic_to_external_work_at_peak"})
+      row[d] = study::diagnostic_value(r, d);
+    elastic.push_back(row);
+  }
+  io::StagedOutput out(opts.out);
+  io::write_text_atomically(out.file("rate.csv"), study::rate_csv(axes, ev));
+  {
+    std::string csv;
+    for (const auto& a : elastic_axes) csv += a.key + ",";
+    csv += "load_linearity_r2,load_linearity_max_deviation,status,run_dir\n";
+    for (const auto& row : elastic) {
+      for (const auto& a : elastic_axes) csv += study::csv_cell(row[a.key]) + ",";
+      csv += study::csv_cell(row["load_linearity_r2"]) + "," +
+             study::csv_cell(row["load_linearity_max_deviation"]) + "," +
+             study::csv_cell(row["status"]) + "," + study::csv_cell(row["run_dir"]) + "\n";
+    }
+    io::write_text_atomically(out.file("elastic_linearity.csv"), csv);
+  }
+  study::PlotOutcome plots;
+  if (vm.count("no-plots")) {
+    plots.note = "--no-plots";
+  } else {
+    std::vector<std::string> args = {"--rate",    out.file("rate.csv").string(),
+                                     "--elastic", out.file("elastic_linearity.csv").string(),
+                                     "--out-dir", out.staging_dir().string(),
+                                     "--note",    plot_note(opts, base, std::size_t(extra) + 1)};
+    for (std::size_t a = 1; a < axes.size(); ++a) args.insert(args.end(), {"--group", axes[a].key});
+    plots = study::run_plot_script("plot_rate.py", args);
+  }
+  if (!plots.made) remove_files(opts.out, kRatePlots);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<json> all = records;
+  all.insert(all.end(), spread_records.begin(), spread_records.end());
+  all.insert(all.end(), elastic_records.begin(), elastic_records.end());
+  const int code = study::exit_code_of(all);
+  json summary = io::summary_header(kProgram, wall, opts.threads);
+  summary["command"] = "rate";
+  if (code != io::kExitOk) summary["status"] = "complete_with_failed_runs";
+  summary["scene"] = fs::absolute(opts.scene).string();
+  summary["overrides"] = opts.overrides;
+  summary["inputs"] = base.to_json();
+  summary["study"] = {
+      {"axes", axes_json(axes)},
+      {"spread_seeds_at_fastest_speed", extra},
+      {"runs", plan.size()},
+      {"spread_runs", spread_plan.size()},
+      {"elastic_runs", elastic_plan.size()},
+      {"elastic_overrides",
+       {"effects.plasticity=false", "effects.fracture=false", "bending.max_angle_deg=1.05"}}};
+  summary["time"] = time_json(wall, all, ranks);
+  summary["runs"] = runs_json(axes, records);
+  summary["rate"] = ev;
+  summary["elastic_linearity"] = elastic;
+  summary["chosen_speed_m_per_s"] = ev["chosen_speed_m_per_s"];
+  summary["verdict"] = ev["verdict"];
+  summary["plots"] = {{"made", plots.made},
+                      {"files", plots.made ? json(kRatePlots) : json::array()}};
+  if (!plots.made) summary["plots"]["note"] = plots.note;
+  summary["files"] = {"rate.csv", "elastic_linearity.csv", "runs/", "spread/runs/",
+                      "elastic/runs/"};
+  out.commit(summary);
+  std::printf("%s: %s\n", kProgram, ev["verdict"].get<std::string>().c_str());
+  for (const auto& s : ev["speeds"])
+    std::printf("  %6g m/s: %s, largest relative change %s\n", s["speed_m_per_s"].get<double>(),
+                s["acceptable"].get<bool>() ? "acceptable" : "changes a metric beyond the spread",
+                s["largest_relative_change"].dump().c_str());
+  std::fflush(stdout);
+  if (!ctx.quiet)
+    std::fprintf(stderr, "%s: wrote %s\n", kProgram, (opts.out / "summary.json").c_str());
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -428,8 +601,12 @@ int main(int argc, char** argv) {
       "seeds), fig6a/fig6b plots (PNG, SVG) and summary.json. 'convergence': the scene at several "
       "automaton sizes and time-step safety factors, each run's relative error against the finest "
       "in strength, critical angle and fracture energy, its wall time, and the cheapest setting "
-      "within --tolerance; convergence.csv, convergence.png/.svg, summary.json. Under mpirun the "
-      "ranks share the runs and rank 0 writes the tables.";
+      "within --tolerance; convergence.csv, convergence.png/.svg, summary.json. 'rate': a bending "
+      "scene at several --speeds times the --vary keys; each metric's change from the slowest "
+      "speed against the seed spread at the fastest (--spread-seeds), the kinetic-to-external-work "
+      "ratio at the peak, the elastic load curve's linearity over 0.1-1 deg, and the fastest "
+      "acceptable speed; rate.csv, elastic_linearity.csv, rate.png/.svg, summary.json. Under "
+      "mpirun the ranks share the runs and rank 0 writes the tables.";
   program.sample_runs =
       "  cermet-study sweep --scene data/scenes/study_interface_strength.ini \\\n"
       "      --vary interface.strength_ratio=0.5,0.7,1.0,1.3,1.6,2.0,2.5 --seeds 3 --out out/fig6\n"
@@ -440,12 +617,15 @@ int main(int argc, char** argv) {
       "      --vary interface.strength_ratio=0.5,2.5 --out out/tiny\n"
       "  cermet-study convergence --scene data/scenes/three_point_bending.ini --sizes 1.0,0.8,0.6 "
       "\\\n"
-      "      --safety 0.25,0.15 --tolerance 0.05 --out out/convergence\n";
+      "      --safety 0.25,0.15 --tolerance 0.05 --out out/convergence\n"
+      "  cermet-study rate --scene data/scenes/three_point_bending.ini --speeds 0.4,1,2,4 \\\n"
+      "      --vary bending.start=quasi_static,rest --vary interface.strength_ratio=0.7,1.0,2.5 "
+      "--out out/rate\n";
   program.declare = mca::declare_scene_parameters;
   program.positional = "command";
   program.needs_scene = true;
   program.extra_options = [](po::options_description& d) {
-    d.add_options()("command", po::value<std::string>(), "sweep | convergence (positional)")(
+    d.add_options()("command", po::value<std::string>(), "sweep | convergence | rate (positional)")(
         "vary", po::value<std::vector<std::string>>()->composing(),
         "a varied scene key: --vary section.key=v1,v2,... (repeatable; the product is run)")(
         "seeds", po::value<int>(),
@@ -465,7 +645,12 @@ int main(int argc, char** argv) {
         "cost", po::value<std::string>()->default_value("wall"),
         "convergence: what 'cheapest' means: wall (wall time) or steps (automaton-steps)")(
         "reference-summary", po::value<std::string>(),
-        "convergence: compare against this run's summary.json instead of the finest run");
+        "convergence: compare against this run's summary.json instead of the finest run")(
+        "speeds", po::value<std::string>(),
+        "rate: mandrel speeds in m/s, e.g. 0.4,1,2,4 (the slowest is the reference)")(
+        "spread-seeds", po::value<int>()->default_value(2),
+        "rate: extra structure seeds run at the fastest speed for the seed spread")(
+        "no-elastic", "rate: skip the elastic load-linearity runs");
   };
   program.body = [&ctx](const cli::CommonOptions& opts, const io::Parameters& p,
                         const po::variables_map& vm) {
@@ -473,9 +658,10 @@ int main(int argc, char** argv) {
       const std::string command = vm.count("command") ? vm["command"].as<std::string>() : "";
       if (command == "sweep") return sweep(opts, p, vm, ctx);
       if (command == "convergence") return convergence(opts, p, vm, ctx);
+      if (command == "rate") return rate(opts, p, vm, ctx);
       throw io::InputError(io::input_message("command line", "command",
                                              command.empty() ? "missing" : "'" + command + "'",
-                                             "sweep or convergence"));
+                                             "sweep, convergence or rate"));
     } catch (const io::InputError&) {
       // Every rank fails alike on bad input; rank 0 alone says so.
       if (ctx.mpi->rank() != 0) return io::kExitInputError;

@@ -1,7 +1,7 @@
 # cermet-study: plans, tables, reuse and the convergence choice (unit, synthetic data); sweep and
 # convergence end to end on the tiny scene; the MPI sweep against the serial one.
 cermet_add_gtest(test_study_unit
-  SOURCES test_study_plan.cpp test_study_table.cpp test_study_convergence.cpp
+  SOURCES test_study_plan.cpp test_study_table.cpp test_study_convergence.cpp test_study_rate.cpp
   LIBS cermet_study
   LABELS unit study)
 

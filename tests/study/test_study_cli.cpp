@@ -209,4 +209,29 @@ TEST(StudyConvergenceCli, NamesTheCheapestSettingAndWritesTheTable) {
   }
 }
 
+TEST(StudyRateCli, TablesTheChangeFromTheSlowestSpeedAgainstTheSeedSpread) {
+  const fs::path out = scratch("study_rate");
+  const auto r =
+      run(kBin,
+          "rate --no-snapshots --scene " + kTiny +
+              " --set bending.max_angle_deg=2 --speeds 4,2 --spread-seeds 1 --out " + out.string(),
+          "study_rate");
+  ASSERT_EQ(r.exit_code, 0) << joined(r.stderr_lines);
+  const Csv csv = read_csv(out / "rate.csv");
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.at(0, "speed_m_per_s"), "2");  // the slowest first: the reference
+  EXPECT_EQ(csv.at(0, "strength_normalized_change"), "0");
+  const json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["command"], "rate");
+  // Two seeds at the fastest speed: the spread is their sample standard deviation.
+  EXPECT_EQ(s["rate"]["seed_spread"][0]["spread"]["strength_normalized"]["n"], 2);
+  EXPECT_EQ(read_csv(out / "elastic_linearity.csv").rows.size(), 2u);
+  EXPECT_NE(r.stdout_text.find(s["verdict"].get<std::string>()), std::string::npos);
+  // A second speed list is needed: one speed has no reference to differ from.
+  const auto bad = run(kBin, "rate --scene " + kTiny + " --speeds 4 --out " + out.string() + "_1",
+                       "study_rate_bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(fs::exists(out.string() + "_1/summary.json"));
+}
+
 }  // namespace
