@@ -26,6 +26,7 @@ add_library(cermet_mixture
   src/mixture/transition_profile.cpp
   src/mixture/j2_return.cpp
   src/mixture/phase_map.cpp
+  src/mixture/area_fractions.cpp
   src/mixture/phase_map_hdf5.cpp
   src/mixture/phase_map_png.cpp
   src/mixture/phase_map_image.cpp

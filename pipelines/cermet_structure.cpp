@@ -150,11 +150,15 @@ int run(const cli::CommonOptions& opts, const io::Parameters& params, const po::
     const auto& r = summary["results"];
     std::fprintf(stderr,
                  "cermet-structure: %d x %d pixels, %zu particles, TiC %.4f (target %.4f), "
-                 "%d secondary particles, %zu transition pixels, %.3f s -> %s\n",
+                 "%d secondary particles, %zu transition pixels; area: pure binder %.4f, "
+                 "transition %.4f, TiC equivalent %.4f; %.3f s -> %s\n",
                  map.nx, map.ny, r["particles"]["count"].get<std::size_t>(),
                  r["tic_fraction"]["achieved"].get<double>(), sp.packing.tic_fraction,
                  report.modified_layer.secondary_particles, report.interface.transition_pixels,
-                 wall_s, opts.out.string().c_str());
+                 r["area_fractions"]["pure_binder"].get<double>(),
+                 r["area_fractions"]["transition"].get<double>(),
+                 r["area_fractions"]["tic_equivalent"].get<double>(), wall_s,
+                 opts.out.string().c_str());
   }
   return io::kExitOk;
 }

@@ -2,6 +2,7 @@
 
 #include "cermet/fe/fe_run.hpp"
 #include "cermet/io/errors.hpp"
+#include "cermet/mixture/area_fractions.hpp"
 #include "problems.h"
 #include "sampling.h"
 #include "settings.h"
@@ -22,6 +23,7 @@ nlohmann::json describe_map(const mixture::PhaseMap& map, const std::string& sou
           {"width_um", map.width_m() * 1e6},
           {"height_um", map.height_m() * 1e6},
           {"tic_area_fraction", map.tic_area_fraction()},
+          {"area_fractions", mixture::to_json(mixture::area_fractions(map))},
           {"phase_pixels", phases},
           {"seed", map.seed},
           {"generator", map.generator}};

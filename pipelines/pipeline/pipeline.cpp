@@ -12,6 +12,7 @@
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
 #include "cermet/mca/run_scene.hpp"
+#include "cermet/mixture/area_fractions.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cermet/mixture/mixing.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
@@ -202,6 +203,7 @@ StagePlan Driver::plan_structure() {
       json summary = io::summary_header("cermet-pipeline structure window", 0.0, 1);
       summary["results"] = {{"window", window.generator},
                             {"tic_area_fraction", window.tic_area_fraction()},
+                            {"area_fractions", mixture::to_json(mixture::area_fractions(window))},
                             {"nx", window.nx},
                             {"ny", window.ny}};
       out.commit(summary);

@@ -1,7 +1,8 @@
 # Structure generator tests: packing, modified layer, interfaces, image I/O (unit), and
 # cermet-structure end to end (exit codes, outputs) plus the shipped scenes.
 cermet_add_gtest(test_structure
-  SOURCES test_packing.cpp test_modified_layer.cpp test_interface_zone.cpp test_nearest_particle.cpp
+  SOURCES test_packing.cpp test_modified_layer.cpp test_interface_zone.cpp test_zone_placement.cpp
+          test_nearest_particle.cpp
           test_image_io.cpp
   LIBS cermet_structure
   LABELS unit structure)

@@ -20,10 +20,13 @@ namespace {
 constexpr double kWidth = 0.8e-6;
 constexpr double kPi = 3.14159265358979323846;
 
+/// Zones grown outward (placement 0): the geometry of the profile itself. Zones by dissolution:
+/// test_zone_placement.cpp.
 GeneratedStructure wide(const TransitionProfile& profile) {
   StructureParameters p = t::small_scene();
   p.interface.kind = InterfaceKind::Wide;
   p.interface.profile = profile;
+  p.interface.zone_inner_fraction = 0.0;
   return generate_structure(p);
 }
 

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cermet/mixture/area_fractions.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 #include "cermet/structure/generator.hpp"
 
@@ -107,8 +108,19 @@ TEST(StructureCli, WritesPhaseMapPictureAndSummary) {
   EXPECT_EQ(m.nx, 300);  // 30 μm / 0.1 μm, exact
   EXPECT_EQ(m.ny, 120);
   EXPECT_EQ(m.seed, 1u);
-  EXPECT_EQ(cermet::structure::particle_area_fraction(m),
-            s["results"]["tic_fraction"]["achieved"].get<double>());
+  const cermet::mixture::AreaFractions f = cermet::mixture::area_fractions(m);
+  const auto& reported = s["results"]["area_fractions"];
+  EXPECT_EQ(f.pure_binder, reported["pure_binder"].get<double>());
+  EXPECT_EQ(f.transition, reported["transition"].get<double>());
+  EXPECT_EQ(f.tic_particles, reported["tic_particles"].get<double>());
+  EXPECT_EQ(f.tic_equivalent, reported["tic_equivalent"].get<double>());
+  // The default zone forms by dissolution: the TiC equivalent is the packed fraction (Σc is
+  // conserved to ~1e-4 px per particle: 1e-6 of the area covers float summation over 36 000 px),
+  // and the zone covers a large share of the area (a 0.8 um zone around 3 um particles at 50 %:
+  // about half of it; 0.1 fails only if the zones went missing).
+  EXPECT_EQ(s["results"]["interface"]["placement"], "dissolution");
+  EXPECT_NEAR(f.tic_equivalent, s["results"]["tic_fraction"]["achieved"].get<double>(), 1e-6);
+  EXPECT_GT(f.transition, 0.1);
   EXPECT_EQ(m.generator["inputs"]["structure"]["seed"]["value"], 1);
 }
 
@@ -134,6 +146,12 @@ TEST(StructureCli, EachInvalidInputExitsTwoNamingTheKeyAndWritesNothing) {
        "--set materials.ceramic=" + material_with("TiC.ini", "strength_ratio", "0.5").string(),
        "material.strength_ratio"},
       {"a below 1 (interface)", "--set interface.a_bound=0.5", "interface.a_bound"},
+      {"zone placement above 1",
+       "--set interface.kind=wide --set interface.zone_inner_fraction=1.5",
+       "interface.zone_inner_fraction"},
+      {"zone placement below 0",
+       "--set interface.kind=wide --set interface.zone_inner_fraction=-0.1",
+       "interface.zone_inner_fraction"},
       {"unreadable profile table",
        "--set interface.kind=wide --set interface.profile=table --set "
        "interface.profile_table=/nonexistent.csv",

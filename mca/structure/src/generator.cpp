@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "cermet/mixture/area_fractions.hpp"
 #include "cermet/structure/rasterize.hpp"
 #include "number_text.hpp"
 
@@ -52,8 +53,10 @@ StructureReport treat_structure(mixture::PhaseMap& map, const std::vector<Point>
       apply_modified_layer(map, centres, params.modified_layer, periodic, params.packing.seed);
   r.times.modified_layer_s = seconds_since(t0);
   t0 = Clock::now();
+  r.particle_fraction_before_zones = particle_area_fraction(map);
   if (params.interface.kind == InterfaceKind::Wide)
-    r.interface = apply_wide_interface(map, *params.interface.profile, periodic);
+    r.interface = apply_wide_interface(map, *params.interface.profile, periodic,
+                                       params.interface.zone_inner_fraction);
   r.times.interface_s = seconds_since(t0);
   t0 = Clock::now();
   if (params.nano.content > 0)
@@ -117,9 +120,12 @@ nlohmann::json StructureReport::to_json(const mixture::PhaseMap& map) const {
     if (n) measured.push_back(2.0 * std::sqrt(double(n) * h * h / kPi));
 
   nlohmann::json j;
+  // "achieved" is what the target refers to: the particles as packed (after the modified layer,
+  // which conserves them pixel for pixel), before zones turn parts of them into transition.
   j["tic_fraction"] = {{"target", target_fraction},
-                       {"achieved", particle_area_fraction(map)},
+                       {"achieved", particle_fraction_before_zones},
                        {"with_transition_zones", map.tic_area_fraction()}};
+  j["area_fractions"] = mixture::to_json(mixture::area_fractions(map));
   j["particles"] = {{"count", measured.size()},
                     {"measured_diameter_um", statistics(measured, 1e6)}};
   if (packing.packed) {
@@ -144,7 +150,17 @@ nlohmann::json StructureReport::to_json(const mixture::PhaseMap& map) const {
                                     1e6
                               : 0.0}};
   j["interface"] = {{"transition_pixels", interface.transition_pixels},
-                    {"transition_tic_area_fraction", interface.transition_tic_area_fraction}};
+                    {"transition_tic_area_fraction", interface.transition_tic_area_fraction},
+                    {"zone_inner_fraction", interface.zone_inner_fraction},
+                    {"placement", interface.conserving ? "dissolution" : "outward"}};
+  if (interface.conserving)
+    j["interface"]["dissolution"] = {
+        {"zoned_particles", interface.zoned_particles},
+        {"zone_depth_over_width",
+         {{"mean", interface.inner_fraction_mean},
+          {"min", interface.inner_fraction_min},
+          {"max", interface.inner_fraction_max}}},
+        {"largest_particle_tic_imbalance_px", interface.largest_imbalance_px}};
   j["nano"] = {{"max_content", nano.max_content},
                {"mean_binder_content", nano.mean_binder_content}};
   nlohmann::json phases;

@@ -42,6 +42,11 @@ void declare_structure_parameters(io::ParameterSchema& s) {
   s.choice(
       "interface.profile", "linear", {"linear", "power", "table"},
       "TiC fraction across a wide zone: linear 1 - s/w, power (1 - s/w)^p, or a measured table");
+  s.real("interface.zone_inner_fraction", kDefaultZoneInnerFraction, 0.0, 1.0, "",
+         "Where a wide zone lies relative to the original particle surface: 0 = grown outward "
+         "into the binder (adds TiC); > 0 = formed by the particle dissolving into the binder, "
+         "TiC conserved per particle (the conserving depth is then set by the profile, so every "
+         "value above 0 gives the same map; docs/theory/graded-zones.md)");
   s.real("interface.profile_exponent", 2.0, 0.0, 100.0, "", "p of profile = power", true);
   s.path("interface.profile_table", "",
          "CSV (distance_um, ti_content) of a measured profile, for profile = table", true);
@@ -130,6 +135,7 @@ StructureParameters read_structure_parameters(const io::Parameters& p) {
   if (p.text("interface.kind") == "wide") {
     s.interface.kind = InterfaceKind::Wide;
     s.interface.profile = read_profile(p);
+    s.interface.zone_inner_fraction = p.real("interface.zone_inner_fraction");
     // Paper: the wide model needs w >= d; a thinner zone is a narrow interface.
     if (s.interface.profile->width_m() < pk.pixel_size_m)
       p.fail(

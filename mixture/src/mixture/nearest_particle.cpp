@@ -65,22 +65,23 @@ class Envelope1D {
   std::vector<double> z_;
 };
 
-}  // namespace
-
-NearestParticleField nearest_particle_field(const PhaseMap& map, bool periodic) {
+/// The two 1D passes (columns, then rows) with sites where `is_site(k)`; `nearest[k]` is the
+/// index of a nearest site pixel (−1 when there is none).
+template <class IsSite>
+void transform(const PhaseMap& map, IsSite&& is_site, bool periodic,
+               std::vector<double>& distance2_px, std::vector<long>& nearest) {
   const int nx = map.nx, ny = map.ny;
-  NearestParticleField out;
-  out.distance2_px.assign(map.size(), kInf);
-  out.nearest_id.assign(map.size(), -1);
+  distance2_px.assign(map.size(), kInf);
+  nearest.assign(map.size(), -1);
   std::vector<double> column_d2(map.size());  // after the column pass, index(ix, iy)
-  std::vector<int> column_arg(map.size());    // row of the nearest TiC pixel in the column
+  std::vector<int> column_arg(map.size());    // row of the nearest site in the column
   Envelope1D envelope;
   std::vector<double> f, d;
   std::vector<int> arg;
 
   f.resize(ny);
   for (int ix = 0; ix < nx; ++ix) {
-    for (int iy = 0; iy < ny; ++iy) f[iy] = map.phase_at(ix, iy) == Phase::TiC ? 0.0 : kInf;
+    for (int iy = 0; iy < ny; ++iy) f[iy] = is_site(map.index(ix, iy)) ? 0.0 : kInf;
     envelope.run(f, periodic, d, arg);
     for (int iy = 0; iy < ny; ++iy) {
       column_d2[map.index(ix, iy)] = d[iy];
@@ -93,12 +94,37 @@ NearestParticleField nearest_particle_field(const PhaseMap& map, bool periodic) 
     envelope.run(f, periodic, d, arg);
     for (int ix = 0; ix < nx; ++ix) {
       const std::size_t k = map.index(ix, iy);
-      out.distance2_px[k] = d[ix];
-      if (arg[ix] >= 0)
-        out.nearest_id[k] = map.particle_id[map.index(arg[ix], column_arg[map.index(arg[ix], iy)])];
+      distance2_px[k] = d[ix];
+      if (arg[ix] >= 0) nearest[k] = long(map.index(arg[ix], column_arg[map.index(arg[ix], iy)]));
     }
   }
+}
+
+}  // namespace
+
+NearestParticleField nearest_particle_field(const PhaseMap& map, bool periodic) {
+  NearestParticleField out;
+  std::vector<long> nearest;
+  transform(
+      map, [&](std::size_t k) { return map.phase[k] == std::uint8_t(Phase::TiC); }, periodic,
+      out.distance2_px, nearest);
+  out.nearest_id.assign(map.size(), -1);
+  for (std::size_t k = 0; k < map.size(); ++k)
+    if (nearest[k] >= 0) out.nearest_id[k] = map.particle_id[std::size_t(nearest[k])];
   return out;
+}
+
+std::vector<double> distance2_to_matrix_px(const PhaseMap& map, bool periodic) {
+  std::vector<double> distance2;
+  std::vector<long> nearest;
+  transform(
+      map,
+      [&](std::size_t k) {
+        const auto p = Phase(map.phase[k]);
+        return p == Phase::Binder || p == Phase::Transition;
+      },
+      periodic, distance2, nearest);
+  return distance2;
 }
 
 }  // namespace cermet::mixture

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cermet/io/canvas.hpp"
+#include "cermet/mixture/area_fractions.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 
 namespace cermet::mixture {
@@ -67,22 +68,32 @@ void write_phase_map_png(const PhaseMap& map, const std::filesystem::path& file,
     return io::flat_entry(label, io::Rgb::grey(g), layout);
   };
 
+  // Every phase entry carries its share of the solid area (area_fractions.hpp): what a zone does
+  // to the binder is read off the picture, not only off summary.json.
+  const AreaFractions fractions = area_fractions(map);
+  const std::size_t solid = map.size() - counts[int(Phase::Void)];
+  const auto percent = [&](double share) { return io::format_number(share * 100.0, 3) + " %"; };
+  const auto share = [&](Phase p) { return solid ? double(counts[int(p)]) / double(solid) : 0.0; };
   std::vector<io::LegendEntry> entries;
-  if (counts[int(Phase::TiC)]) entries.push_back(flat("TiC", kTiCGrey));
-  if (counts[int(Phase::TiCSecondary)]) entries.push_back(flat("secondary TiC", kSecondaryGrey));
+  if (counts[int(Phase::TiC)])
+    entries.push_back(flat("TiC " + percent(share(Phase::TiC)), kTiCGrey));
+  if (counts[int(Phase::TiCSecondary)])
+    entries.push_back(flat("secondary TiC " + percent(share(Phase::TiCSecondary)), kSecondaryGrey));
   if (counts[int(Phase::Transition)]) {
     std::vector<io::Rgb> ramp(static_cast<std::size_t>(swatch_w));
     for (int x = 0; x < swatch_w; ++x)
       ramp[std::size_t(x)] =
           io::Rgb::grey(phase_map_grey(Phase::Transition, 1.0 - double(x) / (swatch_w - 1), 0.0));
-    entries.push_back({"transition c = 1 ... 0", ramp});
+    entries.push_back({"transition c = 1 ... 0, " + percent(fractions.transition), ramp});
   }
   if (counts[int(Phase::Binder)])
-    entries.push_back(flat("NiCr binder", phase_map_grey(Phase::Binder, 0, 0)));
+    entries.push_back(flat("pure NiCr binder " + percent(fractions.pure_binder),
+                           phase_map_grey(Phase::Binder, 0, 0)));
   if (n_max > 0)
     entries.push_back(flat("binder with nano TiC, n = " + io::format_number(n_max, 2),
                            phase_map_grey(Phase::Binder, 0, n_max)));
-  if (counts[int(Phase::Void)]) entries.push_back(flat("void", kVoidGrey));
+  if (counts[int(Phase::Void)])
+    entries.push_back(flat("void " + percent(fractions.void_fraction), kVoidGrey));
   const io::Legend legend(std::move(entries), map_w, layout);
 
   // Strip: caption and scale bar on the first line, the legend below.
@@ -117,17 +128,13 @@ void write_phase_map_png(const PhaseMap& map, const std::filesystem::path& file,
   // Caption and scale bar.
   const double width_um = map.width_m() * 1e6, height_um = map.height_m() * 1e6;
   const int y0 = map_h + margin;
-  // TiC particles (mesoparticles and secondaries) and, when zones add to it, all TiC with Σc.
-  const std::size_t solid = map.size() - counts[int(Phase::Void)];
-  const double particles =
-      solid ? double(counts[int(Phase::TiC)] + counts[int(Phase::TiCSecondary)]) / double(solid)
-            : 0.0;
+  // TiC particles (mesoparticles and secondaries) and, with zones, all TiC counted by Σc.
   const std::string extent =
       io::format_number(width_um, 4) + " \u00d7 " + io::format_number(height_um, 4) + " \u00b5m";
   std::string caption = extent + ", pixel " + io::format_number(map.pixel_size_m * 1e6, 3) +
-                        " \u00b5m, TiC particles " + io::format_number(particles * 100.0, 3) + " %";
+                        " \u00b5m, TiC particles " + percent(fractions.tic_particles);
   if (counts[int(Phase::Transition)])
-    caption += ", with zones " + io::format_number(map.tic_area_fraction() * 100.0, 3) + " %";
+    caption += ", TiC equivalent " + percent(fractions.tic_equivalent);
   const int label_x =
       io::draw_scale_bar(canvas, map_w - margin, y0, map_w / width_um, width_um / 6.0, layout);
   if (margin + io::text_width(caption, scale) + 2 * margin >

@@ -38,6 +38,9 @@ struct PackingReport {
 
 struct StructureReport {
   double target_fraction = 0;
+  /// Particle area fraction (mesoparticles and secondaries) before the zones (a dissolving zone
+  /// turns particle pixels into transition; the TiC it holds is then in tic_area_fraction()).
+  double particle_fraction_before_zones = 0;
   PackingReport packing;
   ModifiedLayerReport modified_layer;
   InterfaceReport interface;

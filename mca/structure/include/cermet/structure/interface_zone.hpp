@@ -1,18 +1,31 @@
 #pragma once
 // The "wide" interface (paper Fig. 4): a graded transition zone around every mesoparticle in which
-// the TiC fraction c(s) falls from 1 at the particle surface to 0 at s = w, s the distance from
-// the surface into the binder. Only binder pixels change: mesoparticles, secondary particles and
-// voids keep their phase, so a secondary particle inside a zone stays a TiC inclusion.
+// the TiC fraction c falls by the scene's profile c(s) from 1 at the zone's inner edge to 0 a width
+// w further out. Where the zone lies relative to the particle's original (packed) surface is the
+// scene's interface.zone_inner_fraction (docs/theory/graded-zones.md):
+//   0 (outward): the zone grows from the original surface into the binder and adds TiC: binder
+//     pixels at distance s from the surface take c = c(s); the particles keep every pixel.
+//   > 0 (dissolution): the zone forms by the particle dissolving into the binder melt, so TiC is
+//     conserved particle by particle. Each particle's zone starts a depth a_i inside its original
+//     surface (pixels at signed distance σ from it take c = c(σ + a_i), σ < 0 inside), with a_i in
+//     [0, w] the unique depth at which the particle loses exactly what its zone gains in the
+//     binder (a monotone bisection per particle; §2–§3 of the theory file). With a fixed profile
+//     and width, conservation leaves no freedom for where the zone lies: every value above 0 gives
+//     the same map, and a_i is reported (≈ w·mean c on a flat surface, a little deeper on a convex
+//     one).
 //
-// Where two zones meet, the nearest particle surface decides: a pixel takes c(s) for the smallest
-// s over all particles and belongs to that particle. With one monotone profile for all particles
-// this is the larger c of the two zones, so c is continuous across the line where they meet and
-// never adds up beyond 1.
+// In both: only binder pixels outside and mesoparticle pixels inside change; secondary particles,
+// voids and transition pixels of an imported map keep their phase and c (a secondary particle in
+// a zone stays a TiC inclusion). Where two zones meet, the nearest original surface decides which
+// particle a binder pixel belongs to (its zone, its a_i); with one monotone profile and a_i = 0
+// this is the larger c of the two zones, so c is continuous across the line where they meet.
 //
-// s is measured between pixel centres as the map resolves it: a binder pixel whose centre is at
-// distance ρ from the centre of the nearest TiC pixel lies at s = ρ − h/2 from the surface (the
-// surface runs halfway between pixel centres).
+// Distances are measured between pixel centres as the map resolves them: a binder pixel whose
+// centre is at distance ρ from the centre of the nearest TiC pixel lies at s = ρ − h/2 from the
+// surface (the surface runs halfway between pixel centres); a particle pixel at distance ρ from
+// the nearest binder pixel lies ρ − h/2 below it.
 #include <cstddef>
+#include <vector>
 
 #include "cermet/mixture/phase_map.hpp"
 #include "cermet/mixture/transition_profile.hpp"
@@ -22,12 +35,22 @@ namespace cermet::structure {
 struct InterfaceReport {
   std::size_t transition_pixels = 0;
   double transition_tic_area_fraction = 0;  ///< Σ c over transition pixels / all pixels
+  double zone_inner_fraction = 0;           ///< the scene's value (0: outward)
+  bool conserving = false;                  ///< zones formed by dissolution (value > 0)
+  /// Dissolution only: over the particles that have a zone, the depth a_i / w of the zone's
+  /// inner edge below the original surface, and the largest |Σ c after − Σ c before| of one
+  /// particle's pixels in pixels (from the stored float c).
+  std::size_t zoned_particles = 0;
+  double inner_fraction_mean = 0, inner_fraction_min = 0, inner_fraction_max = 0;
+  double largest_imbalance_px = 0;
+  std::vector<double> zone_depth_m;  ///< a_i by particle id (dissolution; 0 without a zone)
 };
 
-/// Turns binder pixels within the profile's width of a mesoparticle into transition pixels with
-/// c = profile(s) > 0 and the id of the nearest particle.
+/// Turns binder pixels (and, for zone_inner_fraction > 0, mesoparticle pixels) into transition
+/// pixels by the rules above; transition pixels carry the id of the particle they belong to.
 InterfaceReport apply_wide_interface(mixture::PhaseMap& map,
-                                     const mixture::TransitionProfile& profile, bool periodic);
+                                     const mixture::TransitionProfile& profile, bool periodic,
+                                     double zone_inner_fraction = 0.0);
 
 /// Distance of a pixel centre from the nearest particle surface for a squared pixel-centre
 /// distance to the nearest TiC pixel (the rule above), in metres.

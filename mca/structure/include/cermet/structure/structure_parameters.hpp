@@ -31,11 +31,18 @@ struct PackingParameters {
 
 enum class InterfaceKind { Narrow, Wide };
 
+/// interface.zone_inner_fraction when a scene does not set it: zones by dissolution, TiC
+/// conserved (docs/theory/graded-zones.md §6 says why).
+inline constexpr double kDefaultZoneInnerFraction = 0.5;
+
 /// Narrow: a sharp particle–binder boundary (its strength is the material law's business).
 /// Wide: a graded zone around each mesoparticle with c(s) from the profile (paper Fig. 4).
 struct InterfaceParameters {
   InterfaceKind kind = InterfaceKind::Narrow;
   std::optional<mixture::TransitionProfile> profile;  ///< set for Wide
+  /// Where a wide zone lies relative to the original particle surface: 0 grows it outward (adds
+  /// TiC), > 0 forms it by dissolution (TiC conserved per particle); interface_zone.hpp.
+  double zone_inner_fraction = kDefaultZoneInnerFraction;
 };
 
 /// Which specimen face the electron beam treated: depths are measured from it.
