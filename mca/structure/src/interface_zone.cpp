@@ -47,7 +47,7 @@ struct ZonePixel {
 };
 
 /// The TiC a particle's pixels gain when its zone starts at depth a below the original surface:
-/// G(a) = Σ_binder c(σ + a) − Σ_inside (1 − c(σ + a)) (docs/theory/graded-zones.md §2, eq. 2).
+/// G(a) = Σ_binder c(σ + a) − Σ_inside (1 − c(σ + a)) (docs/theory/graded-zones.md §2, eq. 3).
 /// G falls monotonically (c is non-increasing in s) and continuously (c(0) = 1, c(w) = 0) in a.
 double tic_gain(const std::vector<ZonePixel>& pixels, const mixture::TransitionProfile& profile,
                 double depth_m) {
