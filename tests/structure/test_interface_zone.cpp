@@ -20,13 +20,13 @@ namespace {
 constexpr double kWidth = 0.8e-6;
 constexpr double kPi = 3.14159265358979323846;
 
-/// Zones grown outward (placement 0): the geometry of the profile itself. Zones by dissolution:
-/// test_zone_placement.cpp.
+/// Zones grown outward (zone_placement = outward): the geometry of the profile itself. Zones by
+/// dissolution: test_zone_placement.cpp.
 GeneratedStructure wide(const TransitionProfile& profile) {
   StructureParameters p = t::small_scene();
   p.interface.kind = InterfaceKind::Wide;
   p.interface.profile = profile;
-  p.interface.zone_inner_fraction = 0.0;
+  p.interface.zone_placement = ZonePlacement::Outward;
   return generate_structure(p);
 }
 
@@ -122,7 +122,7 @@ TEST(InterfaceZone, WhereZonesMeetTheNearerParticleWins) {
       m.particle_id[m.index(ix, iy)] = id;
     }
   const TransitionProfile profile = TransitionProfile::linear(kWidth);
-  apply_wide_interface(m, profile, false);
+  apply_wide_interface(m, profile, false, ZonePlacement::Outward);
   const int iy = 10;
   for (int ix = 20; ix < 30; ++ix) {
     const double s0 = (ix - 19 - 0.5) * 0.1e-6, s1 = (30 - ix - 0.5) * 0.1e-6;

@@ -81,6 +81,7 @@ bool empty_or_absent(const fs::path& dir) { return !fs::exists(dir) || fs::is_em
 
 struct BadInput {
   std::string name, args, key;
+  std::string accepted = "";  ///< also in the message when given (e.g. a choice key's values)
 };
 
 }  // namespace
@@ -118,7 +119,15 @@ TEST(StructureCli, WritesPhaseMapPictureAndSummary) {
   // conserved to ~1e-4 px per particle: 1e-6 of the area covers float summation over 36 000 px),
   // and the zone covers a large share of the area (a 0.8 um zone around 3 um particles at 50 %:
   // about half of it; 0.1 fails only if the zones went missing).
-  EXPECT_EQ(s["results"]["interface"]["placement"], "dissolution");
+  EXPECT_EQ(s["results"]["interface"]["zone_placement"], "dissolution");
+  EXPECT_EQ(s["inputs"]["interface"]["zone_placement"]["value"], "dissolution");  // the default
+  // The depth conservation fixed is reported: about half the width for the linear profile (eq. (5)
+  // of docs/theory/graded-zones.md: 0.52 w for the default particles; measured mean 0.516 here,
+  // where the modified layer has thinned them). ±0.05 w covers the spread between particles and
+  // fails if the depth were 0 (outward) or w (all inside).
+  EXPECT_NEAR(
+      s["results"]["interface"]["dissolution"]["zone_depth_over_width"]["mean"].get<double>(), 0.52,
+      0.05);
   EXPECT_NEAR(f.tic_equivalent, s["results"]["tic_fraction"]["achieved"].get<double>(), 1e-6);
   EXPECT_GT(f.transition, 0.1);
   EXPECT_EQ(m.generator["inputs"]["structure"]["seed"]["value"], 1);
@@ -146,12 +155,8 @@ TEST(StructureCli, EachInvalidInputExitsTwoNamingTheKeyAndWritesNothing) {
        "--set materials.ceramic=" + material_with("TiC.ini", "strength_ratio", "0.5").string(),
        "material.strength_ratio"},
       {"a below 1 (interface)", "--set interface.a_bound=0.5", "interface.a_bound"},
-      {"zone placement above 1",
-       "--set interface.kind=wide --set interface.zone_inner_fraction=1.5",
-       "interface.zone_inner_fraction"},
-      {"zone placement below 0",
-       "--set interface.kind=wide --set interface.zone_inner_fraction=-0.1",
-       "interface.zone_inner_fraction"},
+      {"unknown zone placement", "--set interface.kind=wide --set interface.zone_placement=inside",
+       "interface.zone_placement", "one of outward, dissolution"},
       {"unreadable profile table",
        "--set interface.kind=wide --set interface.profile=table --set "
        "interface.profile_table=/nonexistent.csv",
@@ -177,6 +182,8 @@ TEST(StructureCli, EachInvalidInputExitsTwoNamingTheKeyAndWritesNothing) {
     EXPECT_EQ(r.exit_code, 2) << c.name;
     ASSERT_EQ(r.stderr_lines.size(), 1u) << c.name;  // one line, exactly
     EXPECT_NE(r.stderr_lines[0].find(c.key), std::string::npos)
+        << c.name << ": " << r.stderr_lines[0];
+    EXPECT_NE(r.stderr_lines[0].find(c.accepted), std::string::npos)
         << c.name << ": " << r.stderr_lines[0];
     EXPECT_TRUE(empty_or_absent(out)) << c.name << ": output left in " << out;
   }

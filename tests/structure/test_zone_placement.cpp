@@ -1,7 +1,7 @@
-// Where a wide zone lies (interface.zone_inner_fraction; docs/theory/graded-zones.md):
-//  - placement 0 is the outward rule as it was before the key existed, array for array;
-//  - placement > 0 conserves TiC particle by particle (seeds, widths, profiles, placements,
-//    secondaries, periodic wrap, map edges, zones that meet) and does not depend on the value;
+// How a wide zone forms (interface.zone_placement; docs/theory/graded-zones.md):
+//  - outward is the rule as it was before dissolution existed, array for array;
+//  - dissolution conserves TiC particle by particle (seeds, widths, profiles, secondaries,
+//    periodic wrap, map edges, zones that meet);
 //  - the conserving depth against closed forms: a flat surface (a = ∫c ds, exact for the linear
 //    profile on the pixel grid) and a disc (a quadratic in a), pixel by pixel against a
 //    brute-force distance.
@@ -32,12 +32,12 @@ constexpr double kH = 0.1e-6;
 /// so a rule that was off by a pixel row on one particle fails.
 constexpr double kConservedPx = 1e-3;
 
-StructureParameters scene(std::uint64_t seed, const TransitionProfile& profile, double placement,
-                          bool modified_layer = false) {
+StructureParameters scene(std::uint64_t seed, const TransitionProfile& profile,
+                          ZonePlacement placement, bool modified_layer = false) {
   StructureParameters p = t::small_scene(0.5, seed);
   p.interface.kind = InterfaceKind::Wide;
   p.interface.profile = profile;
-  p.interface.zone_inner_fraction = placement;
+  p.interface.zone_placement = placement;
   p.modified_layer.enabled = modified_layer;
   return p;
 }
@@ -77,8 +77,8 @@ bool same_arrays(const PhaseMap& a, const PhaseMap& b) {
          a.nano_fraction == b.nano_fraction && a.particle_id == b.particle_id;
 }
 
-/// The outward rule exactly as interface_zone.cpp had it before zone_inner_fraction existed
-/// (kept here as the reference the placement-0 path must reproduce).
+/// The outward rule exactly as interface_zone.cpp had it before dissolution existed (kept here as
+/// the reference the outward placement must reproduce).
 void outward_reference(PhaseMap& map, const TransitionProfile& profile, bool periodic) {
   const auto near = cermet::mixture::nearest_particle_field(map, periodic);
   for (std::size_t k = 0; k < map.size(); ++k) {
@@ -122,20 +122,20 @@ std::pair<double, double> moments(const TransitionProfile& p) {
 
 }  // namespace
 
-TEST(ZonePlacement, ZeroIsTheOutwardRuleArrayForArray) {
+TEST(ZonePlacement, OutwardIsTheOriginalRuleArrayForArray) {
   // Against the unchanged algorithm on the same maps: seeds, both profile kinds, with and without
   // the modified layer's secondaries. Exact: the same arithmetic on the same pixels.
   for (std::uint64_t seed : {1, 2, 3})
     for (const auto& profile :
          {TransitionProfile::linear(0.8e-6), TransitionProfile::power_law(0.8e-6, 2.0)})
       for (bool layer : {false, true}) {
-        const StructureParameters p = scene(seed, profile, 0.0, layer);
+        const StructureParameters p = scene(seed, profile, ZonePlacement::Outward, layer);
         PhaseMap reference = before_zones(p);
         outward_reference(reference, profile, true);
         const GeneratedStructure g = generate_structure(p);
         EXPECT_TRUE(same_arrays(g.map, reference))
             << "seed " << seed << " " << profile.describe() << (layer ? " layer" : "");
-        EXPECT_FALSE(g.report.interface.conserving);
+        EXPECT_EQ(g.report.interface.placement, ZonePlacement::Outward);
       }
 }
 
@@ -145,33 +145,27 @@ TEST(ZonePlacement, DissolutionConservesTiCPerParticle) {
     for (double w : {0.4e-6, 0.8e-6, 1.2e-6})
       for (const auto& profile :
            {TransitionProfile::linear(w), TransitionProfile::power_law(w, 2.0)}) {
-        const PhaseMap before = before_zones(scene(seed, profile, 1.0));
-        PhaseMap first;
-        for (double placement : {1.0, 0.5, 0.25}) {
-          const GeneratedStructure g = generate_structure(scene(seed, profile, placement));
-          const std::string what = "seed " + std::to_string(seed) + " " + profile.describe() +
-                                   " placement " + std::to_string(placement);
-          EXPECT_LE(largest_imbalance_px(before, g.map), kConservedPx) << what;
-          // The generator's own bookkeeping says the same (it sums the same stored floats).
-          EXPECT_LE(g.report.interface.largest_imbalance_px, kConservedPx) << what;
-          // The whole map: Σc unchanged to float summation over ~6e4 pixels (1e-6 of the area).
-          EXPECT_NEAR(g.map.tic_area_fraction(), before.tic_area_fraction(), 1e-6) << what;
-          // The zone really reaches inside: some particle pixels became transition.
-          EXPECT_LT(t::count_phase(g.map, Phase::TiC), t::count_phase(before, Phase::TiC)) << what;
-          // Conservation leaves no freedom: every value above 0 draws the same map (exact).
-          if (first.size() == 0)
-            first = g.map;
-          else
-            EXPECT_TRUE(same_arrays(g.map, first)) << what;
-          ++cases;
-        }
+        const StructureParameters p = scene(seed, profile, ZonePlacement::Dissolution);
+        const PhaseMap before = before_zones(p);
+        const GeneratedStructure g = generate_structure(p);
+        const std::string what = "seed " + std::to_string(seed) + " " + profile.describe();
+        EXPECT_LE(largest_imbalance_px(before, g.map), kConservedPx) << what;
+        // The generator's own bookkeeping says the same (it sums the same stored floats).
+        EXPECT_LE(g.report.interface.largest_imbalance_px, kConservedPx) << what;
+        // The whole map: Σc unchanged to float summation over ~6e4 pixels (1e-6 of the area).
+        EXPECT_NEAR(g.map.tic_area_fraction(), before.tic_area_fraction(), 1e-6) << what;
+        // The zone really reaches inside: some particle pixels became transition.
+        EXPECT_LT(t::count_phase(g.map, Phase::TiC), t::count_phase(before, Phase::TiC)) << what;
+        EXPECT_EQ(g.report.interface.placement, ZonePlacement::Dissolution) << what;
+        ++cases;
       }
-  EXPECT_EQ(cases, 54);
+  EXPECT_EQ(cases, 18);
 }
 
 TEST(ZonePlacement, SecondariesStayAndTheParentsStillConserve) {
   const TransitionProfile profile = TransitionProfile::linear(0.8e-6);
-  const StructureParameters p = scene(1, profile, 0.5, /*modified_layer=*/true);
+  const StructureParameters p =
+      scene(1, profile, ZonePlacement::Dissolution, /*modified_layer=*/true);
   const PhaseMap before = before_zones(p);
   const GeneratedStructure g = generate_structure(p);
   ASSERT_GT(t::count_phase(before, Phase::TiCSecondary), 0u);
@@ -192,7 +186,7 @@ TEST(ZonePlacement, FlatSurfaceZoneStartsAtTheProfileIntegral) {
   PhaseMap slab = drawn(nx, ny, kH, [](int, int iy) { return iy >= 25 && iy < 55; });
   const TransitionProfile linear = TransitionProfile::linear(0.8e-6);
   PhaseMap a = slab;
-  const InterfaceReport r = apply_wide_interface(a, linear, true, 1.0);
+  const InterfaceReport r = apply_wide_interface(a, linear, true, ZonePlacement::Dissolution);
   // Linear at w = 8 h: the pixel centres sit symmetrically about the face at depth w/2, so the
   // balance is exact on the grid: a = w/2 to the bisection's 1e-12 w (1e-9 of the width here).
   EXPECT_NEAR(r.zone_depth_m[0] / 0.8e-6, 0.5, 1e-9);
@@ -200,7 +194,7 @@ TEST(ZonePlacement, FlatSurfaceZoneStartsAtTheProfileIntegral) {
 
   const TransitionProfile power = TransitionProfile::power_law(0.8e-6, 2.0);
   PhaseMap b = slab;
-  const InterfaceReport q = apply_wide_interface(b, power, true, 1.0);
+  const InterfaceReport q = apply_wide_interface(b, power, true, ZonePlacement::Dissolution);
   // Power law: the pixel rows sample c at their centres (midpoint rule). Its error on each side's
   // sum is ~(h²/24)·|Δc'| with |Δc'| ≤ 2/w, i.e. a shift of a by ≲ h²/(12 w) ≈ 1e-3 w here
   // (measured 4e-4 w): tolerance 2e-3 of w, far below the linear-vs-power difference (w/6).
@@ -227,7 +221,7 @@ TEST(ZonePlacement, DiscZoneAgainstTheClosedFormPixelByPixel) {
   for (const auto& profile :
        {TransitionProfile::linear(0.8e-6), TransitionProfile::power_law(0.8e-6, 2.0)}) {
     PhaseMap m = disc;
-    const InterfaceReport r = apply_wide_interface(m, profile, false, 0.5);
+    const InterfaceReport r = apply_wide_interface(m, profile, false, ZonePlacement::Dissolution);
     const auto [m0, m1] = moments(profile);
     const double b = r_eq + m0;
     const double a_closed = b - std::sqrt(b * b - 2.0 * (r_eq * m0 + m1));
@@ -285,7 +279,7 @@ TEST(ZonePlacement, ZonesThatMeetEachConserve) {
     }
   PhaseMap m = m0;
   const TransitionProfile profile = TransitionProfile::linear(0.8e-6);
-  const InterfaceReport r = apply_wide_interface(m, profile, true, 1.0);
+  const InterfaceReport r = apply_wide_interface(m, profile, true, ZonePlacement::Dissolution);
   EXPECT_LE(largest_imbalance_px(m0, m), kConservedPx);
   // Mirror symmetry about the gap's middle (y = 42 px): both slabs see the same distances, summed
   // in another pixel order (round-off: depth to 1e-12 of w, c to float precision 1e-6).
@@ -314,7 +308,7 @@ TEST(ZonePlacement, TheMapEdgeIsNotASurfaceAndThePeriodicWrapIsOneParticle) {
   // Non-periodic: beyond the edge is unknown, not binder melt. The edge pixel on the centre row
   // is ~1.4 μm from the nearest binder pixel (> w): it stays TiC.
   PhaseMap open = cut;
-  apply_wide_interface(open, profile, false, 1.0);
+  apply_wide_interface(open, profile, false, ZonePlacement::Dissolution);
   EXPECT_EQ(Phase(open.phase[open.index(0, 30)]), Phase::TiC);
   EXPECT_LE(largest_imbalance_px(cut, open), kConservedPx);
   // Periodic: the same pixels are a particle that wraps to the right edge (one id, one balance);
@@ -329,7 +323,7 @@ TEST(ZonePlacement, TheMapEdgeIsNotASurfaceAndThePeriodicWrapIsOneParticle) {
         wrapped.particle_id[k] = 0;
       }
   PhaseMap periodic = wrapped;
-  apply_wide_interface(periodic, profile, true, 1.0);
+  apply_wide_interface(periodic, profile, true, ZonePlacement::Dissolution);
   EXPECT_LE(largest_imbalance_px(wrapped, periodic), kConservedPx);
   // Mirror image about the particle's centre (x = 0.5 μm, between columns 4 and 5) across the
   // wrap: column 5 + d against 4 - d; exact (the same integer distances, the same depth).
@@ -344,7 +338,7 @@ TEST(ZonePlacement, TheMapEdgeIsNotASurfaceAndThePeriodicWrapIsOneParticle) {
 TEST(ZonePlacement, GeneratedMapsHaveParticlesAcrossTheWrapAndStillConserve) {
   // The packed maps are periodic: particles cut by an edge continue at the opposite edge.
   const TransitionProfile profile = TransitionProfile::linear(0.8e-6);
-  const StructureParameters p = scene(2, profile, 1.0);
+  const StructureParameters p = scene(2, profile, ZonePlacement::Dissolution);
   const PhaseMap before = before_zones(p);
   std::vector<int> left, right;
   for (int iy = 0; iy < before.ny; ++iy) {

@@ -56,7 +56,7 @@ StructureReport treat_structure(mixture::PhaseMap& map, const std::vector<Point>
   r.particle_fraction_before_zones = particle_area_fraction(map);
   if (params.interface.kind == InterfaceKind::Wide)
     r.interface = apply_wide_interface(map, *params.interface.profile, periodic,
-                                       params.interface.zone_inner_fraction);
+                                       params.interface.zone_placement);
   r.times.interface_s = seconds_since(t0);
   t0 = Clock::now();
   if (params.nano.content > 0)
@@ -150,10 +150,10 @@ nlohmann::json StructureReport::to_json(const mixture::PhaseMap& map) const {
                                     1e6
                               : 0.0}};
   j["interface"] = {{"transition_pixels", interface.transition_pixels},
-                    {"transition_tic_area_fraction", interface.transition_tic_area_fraction},
-                    {"zone_inner_fraction", interface.zone_inner_fraction},
-                    {"placement", interface.conserving ? "dissolution" : "outward"}};
-  if (interface.conserving)
+                    {"transition_tic_area_fraction", interface.transition_tic_area_fraction}};
+  // Only when zones were drawn: a narrow interface has no placement.
+  if (interface.placement) j["interface"]["zone_placement"] = to_string(*interface.placement);
+  if (interface.placement == ZonePlacement::Dissolution)
     j["interface"]["dissolution"] = {
         {"zoned_particles", interface.zoned_particles},
         {"zone_depth_over_width",

@@ -17,8 +17,8 @@ double distance_from_surface_m(double distance2_px, double pixel_size_m) {
 
 namespace {
 
-/// zone_inner_fraction = 0: the zone grows outward from the original surface (the maps made
-/// before the placement existed, unchanged bit for bit).
+/// ZonePlacement::Outward: the zone grows outward from the original surface (the maps made
+/// before dissolution existed, unchanged bit for bit).
 InterfaceReport grow_outward(mixture::PhaseMap& map, const mixture::TransitionProfile& profile,
                              bool periodic) {
   InterfaceReport report;
@@ -76,11 +76,10 @@ double conserving_depth_m(const std::vector<ZonePixel>& pixels,
   return hi;
 }
 
-/// zone_inner_fraction > 0: zones by dissolution, TiC conserved per particle.
+/// ZonePlacement::Dissolution: TiC conserved per particle.
 InterfaceReport dissolve_into_zones(mixture::PhaseMap& map,
                                     const mixture::TransitionProfile& profile, bool periodic) {
   InterfaceReport report;
-  report.conserving = true;
   const double h = map.pixel_size_m, w = profile.width_m();
   const mixture::NearestParticleField near = mixture::nearest_particle_field(map, periodic);
   const std::vector<double> depth2 = mixture::distance2_to_matrix_px(map, periodic);
@@ -152,10 +151,11 @@ InterfaceReport dissolve_into_zones(mixture::PhaseMap& map,
 
 InterfaceReport apply_wide_interface(mixture::PhaseMap& map,
                                      const mixture::TransitionProfile& profile, bool periodic,
-                                     double zone_inner_fraction) {
-  InterfaceReport report = zone_inner_fraction > 0 ? dissolve_into_zones(map, profile, periodic)
-                                                   : grow_outward(map, profile, periodic);
-  report.zone_inner_fraction = zone_inner_fraction;
+                                     ZonePlacement placement) {
+  InterfaceReport report = placement == ZonePlacement::Dissolution
+                               ? dissolve_into_zones(map, profile, periodic)
+                               : grow_outward(map, profile, periodic);
+  report.placement = placement;
   return report;
 }
 

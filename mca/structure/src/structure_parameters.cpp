@@ -8,6 +8,10 @@ namespace cermet::structure {
 
 const char* to_string(Surface s) { return s == Surface::Top ? "top" : "bottom"; }
 
+const char* to_string(ZonePlacement p) {
+  return p == ZonePlacement::Outward ? "outward" : "dissolution";
+}
+
 InfeasibleInput::InfeasibleInput(std::string key, std::string what, std::string accepted)
     : io::InputError(io::input_message("structure", key, what, accepted)),
       key_(std::move(key)),
@@ -42,11 +46,13 @@ void declare_structure_parameters(io::ParameterSchema& s) {
   s.choice(
       "interface.profile", "linear", {"linear", "power", "table"},
       "TiC fraction across a wide zone: linear 1 - s/w, power (1 - s/w)^p, or a measured table");
-  s.real("interface.zone_inner_fraction", kDefaultZoneInnerFraction, 0.0, 1.0, "",
-         "Where a wide zone lies relative to the original particle surface: 0 = grown outward "
-         "into the binder (adds TiC); > 0 = formed by the particle dissolving into the binder, "
-         "TiC conserved per particle (the conserving depth is then set by the profile, so every "
-         "value above 0 gives the same map; docs/theory/graded-zones.md)");
+  s.choice("interface.zone_placement", to_string(InterfaceParameters{}.zone_placement),
+           {to_string(ZonePlacement::Outward), to_string(ZonePlacement::Dissolution)},
+           "How a wide zone forms: outward = grows from the particle surface into the binder "
+           "(the particle keeps all its TiC, so the zone adds TiC); dissolution = the particle "
+           "dissolves into the binder, TiC conserved per particle (the depth the zone reaches "
+           "into the particle follows from the profile and is reported; "
+           "docs/theory/graded-zones.md)");
   s.real("interface.profile_exponent", 2.0, 0.0, 100.0, "", "p of profile = power", true);
   s.path("interface.profile_table", "",
          "CSV (distance_um, ti_content) of a measured profile, for profile = table", true);
@@ -135,7 +141,9 @@ StructureParameters read_structure_parameters(const io::Parameters& p) {
   if (p.text("interface.kind") == "wide") {
     s.interface.kind = InterfaceKind::Wide;
     s.interface.profile = read_profile(p);
-    s.interface.zone_inner_fraction = p.real("interface.zone_inner_fraction");
+    s.interface.zone_placement = p.text("interface.zone_placement") == "outward"
+                                     ? ZonePlacement::Outward
+                                     : ZonePlacement::Dissolution;
     // Paper: the wide model needs w >= d; a thinner zone is a narrow interface.
     if (s.interface.profile->width_m() < pk.pixel_size_m)
       p.fail(

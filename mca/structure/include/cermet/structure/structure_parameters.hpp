@@ -31,18 +31,24 @@ struct PackingParameters {
 
 enum class InterfaceKind { Narrow, Wide };
 
-/// interface.zone_inner_fraction when a scene does not set it: zones by dissolution, TiC
-/// conserved (docs/theory/graded-zones.md §6 says why).
-inline constexpr double kDefaultZoneInnerFraction = 0.5;
+/// How a wide zone forms (interface.zone_placement; docs/theory/graded-zones.md §2–§3). With a
+/// fixed profile and width there is nothing else to choose: conserving TiC fixes how deep the zone
+/// reaches into the particle, so the key names the mechanism, not a position.
+///   Outward: the zone grows from the original surface into the binder; the particle keeps every
+///     pixel, so the zone adds TiC.
+///   Dissolution: the particle dissolves into the binder melt; TiC is conserved particle by
+///     particle, and each zone's depth is the unique one at which the particle loses what its
+///     zone gains (found by bisection). The default (§6 says why).
+enum class ZonePlacement { Outward, Dissolution };
+const char* to_string(ZonePlacement p);
 
 /// Narrow: a sharp particle–binder boundary (its strength is the material law's business).
 /// Wide: a graded zone around each mesoparticle with c(s) from the profile (paper Fig. 4).
 struct InterfaceParameters {
   InterfaceKind kind = InterfaceKind::Narrow;
   std::optional<mixture::TransitionProfile> profile;  ///< set for Wide
-  /// Where a wide zone lies relative to the original particle surface: 0 grows it outward (adds
-  /// TiC), > 0 forms it by dissolution (TiC conserved per particle); interface_zone.hpp.
-  double zone_inner_fraction = kDefaultZoneInnerFraction;
+  /// How a wide zone forms (above; interface_zone.hpp). Also the scene key's default.
+  ZonePlacement zone_placement = ZonePlacement::Dissolution;
 };
 
 /// Which specimen face the electron beam treated: depths are measured from it.
