@@ -28,10 +28,15 @@ void write_breaks_csv(const Solver& s, const std::filesystem::path& file) {
 }
 
 nlohmann::json ledger_json(const EnergyLedger& e) {
-  return {{"kinetic_J_per_m", e.kinetic}, {"elastic_J_per_m", e.elastic},
-          {"plastic_J_per_m", e.plastic}, {"fracture_J_per_m", e.fracture},
-          {"damping_J_per_m", e.damping}, {"external_work_J_per_m", e.external_work},
-          {"initial_J_per_m", e.initial}, {"balance_residual_J_per_m", e.balance_residual()}};
+  return {{"kinetic_J_per_m", e.kinetic},
+          {"elastic_J_per_m", e.elastic},
+          {"plastic_J_per_m", e.plastic},
+          {"fracture_J_per_m", e.fracture},
+          {"damping_J_per_m", e.damping},
+          {"friction_J_per_m", e.friction},
+          {"external_work_J_per_m", e.external_work},
+          {"initial_J_per_m", e.initial},
+          {"balance_residual_J_per_m", e.balance_residual()}};
 }
 
 }  // namespace
@@ -64,7 +69,8 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   }
   std::ofstream series(out.file("series.csv"));
   series << "time_us,step,kinetic_J_per_m,elastic_J_per_m,plastic_J_per_m,fracture_J_per_m,"
-            "damping_J_per_m,external_work_J_per_m,balance_residual_J_per_m,broken_binder,"
+            "damping_J_per_m,friction_J_per_m,external_work_J_per_m,balance_residual_J_per_m,"
+            "broken_binder,"
             "broken_tic,broken_interface,broken_transition";
   for (const auto& c : scenario.columns()) series << "," << c;
   series << "\n";
@@ -72,10 +78,10 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
     const EnergyLedger& e = solver.energy();
     const auto b = solver.broken_by_type();
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%.9g,%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld",
-                  solver.time_s() * 1e6, solver.step_count(), e.kinetic, e.elastic, e.plastic,
-                  e.fracture, e.damping, e.external_work, e.balance_residual(), b[0], b[1], b[2],
-                  b[3]);
+    std::snprintf(
+        buf, sizeof buf, "%.9g,%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%ld,%ld,%ld,%ld",
+        solver.time_s() * 1e6, solver.step_count(), e.kinetic, e.elastic, e.plastic, e.fracture,
+        e.damping, e.friction, e.external_work, e.balance_residual(), b[0], b[1], b[2], b[3]);
     series << buf;
     for (double v : scene_values) {
       std::snprintf(buf, sizeof buf, ",%.9g", v);

@@ -150,7 +150,7 @@ struct PairElasticState {
 };
 
 /// The terms of the pair potential that depend on the pair's geometry and materials only, with
-/// one division: the plastic-work bookkeeping evaluates two states of one pair per step.
+/// one division (the ledger's elastic term and the energy a breaking bond takes along).
 class PairEnergyForm {
  public:
   PairEnergyForm(const KernelMaterial& mi, const KernelMaterial& mj, double qi, double qj,
@@ -569,14 +569,15 @@ void Solver::step_impl() {
             if constexpr (Flags::plane_strain) {
               a_szz[i] = t.zz;
             } else {
-              // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it;
-              // the volumetric energy this releases is plastic work.
-              const double before = volumetric_energy(mi, a_mean_stress[i], area);
+              // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it.
               a_mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
-              a_plastic_work[i] += before - volumetric_energy(mi, a_mean_stress[i], area);
             }
             const double dep = r.plastic_strain_increment;
             a_eq_plastic_strain[i] += dep;
+            // Dissipation of the step, Ω·σ:Δε_p with the returned stress; for both returns
+            // σ:Δε_p = σ_int·Δε̄_p exactly, a product of two non-negative numbers, so the
+            // per-automaton sum never decreases (docs/theory/plastic-dissipation.md §2).
+            a_plastic_work[i] += area * r.final_intensity * dep;
             // End of the response function: the automaton loses its bonds — a fracture
             // effect: with fracture off it hardens on past ε_u (no bond ever breaks).
             if constexpr (Flags::fracture)
@@ -601,7 +602,6 @@ void Solver::step_impl() {
     // Raw pointers: the event push_back below would otherwise make GCC reload every array's
     // data pointer on each iteration.
     auto* const a_material = a.material.data();
-    auto* const a_mean_stress = a.mean_stress.data();
     auto* const a_ref_x = a.ref_x.data();
     auto* const a_ref_y = a.ref_y.data();
     auto* const a_ret_centre = a.ret_centre.data();
@@ -623,7 +623,7 @@ void Solver::step_impl() {
     auto* const p_j = p.j.data();
     auto* const p_nx = p.nx.data();
     auto* const p_ny = p.ny.data();
-    auto* const p_plastic_work = p.plastic_work.data();
+    auto* const p_slip_work = p.slip_work.data();
     auto* const p_q_i = p.q_i.data();
     auto* const p_q_j = p.q_j.data();
     auto* const p_sigma = p.sigma.data();
@@ -659,24 +659,10 @@ void Solver::step_impl() {
             }
             const double wi = qi * mi.inv_shear_modulus, wj = qj * mj.inv_shear_modulus;
             const double inv = 1.0 / (wi + wj);
-            // Plastic work: the elastic energy the return takes out of the bond at fixed
-            // geometry (exact bookkeeping; Ω·σ·Δε_p would over-count where a yielded automaton
-            // borders an elastic one and only part of its return reaches the bond).
-            // Before the return the automata had their pre-return σ_mean (plane stress lowers it
-            // with the centre mode: see the automata phase).
-            double mean_i_before = a_mean_stress[i], mean_j_before = a_mean_stress[j];
-            if constexpr (!Flags::plane_strain) {
-              if (a_yielded[i])
-                mean_i_before += (2.0 / 3.0) * a_ret_centre[i] * (1.0 - a_ret_centre_scale[i]);
-              if (a_yielded[j])
-                mean_j_before += (2.0 / 3.0) * a_ret_centre[j] * (1.0 - a_ret_centre_scale[j]);
-            }
-            const PairEnergyForm form(mi, mj, qi, qj, S);
-            const double u_before = form.state(sg, tu, mean_i_before, mean_j_before).energy_J_per_m;
+            // The dissipation is booked by the automata (σ:Δε_p); what the bond's stored energy
+            // does at this step is the ledger's elastic term (docs/theory/plastic-dissipation.md).
             sg = (wi * si + wj * sj) * inv;
             tu = (wi * ti + wj * tj) * inv;
-            p_plastic_work[k] +=
-                u_before - form.state(sg, tu, a_mean_stress[i], a_mean_stress[j]).energy_J_per_m;
           }
         }
         if constexpr (Flags::fracture) {
@@ -719,9 +705,13 @@ void Solver::step_impl() {
             sg = mc * gap / r0;
             if (mu > 0) {
               const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
-              tu += 2.0 * g * p_dl[k] / r0;
+              const double trial = tu + 2.0 * g * p_dl[k] / r0;
               const double cap = mu * std::abs(sg);
-              tu = std::clamp(tu, -cap, cap);
+              tu = std::clamp(trial, -cap, cap);
+              // Slip work S·|τ|·|Δs|, Δs = (τ_trial − τ)·r0/(2g) the slip beyond the tangential
+              // spring (docs/theory/plastic-dissipation.md §4).
+              if (tu != trial)
+                p_slip_work[k] += S * std::abs(tu) * std::abs(trial - tu) * r0 / (2.0 * g);
             } else {
               tu = 0.0;
             }
@@ -810,13 +800,18 @@ void Solver::step_impl() {
         double dl = -(a.dx_step[j] - a.dx_step[i]) * ny + (a.dy_step[j] - a.dy_step[i]) * nx;
         if constexpr (Flags::rotation) dl -= 0.5 * dist * (a.dtheta_step[i] + a.dtheta_step[j]);
         const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
-        tu = std::clamp(ct.tau[c] + 2.0 * g * dl / d, -mu * std::abs(sg), mu * std::abs(sg));
+        const double trial = ct.tau[c] + 2.0 * g * dl / d;
+        tu = std::clamp(trial, -mu * std::abs(sg), mu * std::abs(sg));
+        // Slip work and the tangential spring's energy (docs/theory/plastic-dissipation.md §4).
+        if (tu != trial)
+          contact_slip_work_ += S * std::abs(tu) * std::abs(trial - tu) * d / (2.0 * g);
+        ct.energy[c] = S * d * tu * tu / (4.0 * g);
       }
       ct.tau[c] = tu;
       ct.fx[c] = S * (sg * nx - tu * ny);
       ct.fy[c] = S * (sg * ny + tu * nx);
       ct.torque[c] = 0.5 * dist * S * tu;
-      ct.energy[c] = 0.5 * S * d * sg * sg / mc;
+      ct.energy[c] += 0.5 * S * d * sg * sg / mc;
     }
   }
 
@@ -1130,7 +1125,7 @@ const EnergyLedger& Solver::update_energy() {
   const PairArrays& p = m.pairs;
   const double S = m.geometry().contact_length_m(), area = m.geometry().area_m2();
   const double jpm = m.geometry().inertia_per_mass_m2();
-  double kinetic = 0, elastic = 0, plastic = 0, damping = 0;
+  double kinetic = 0, elastic = 0, plastic = 0, damping = 0, friction = contact_slip_work_;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const KernelMaterial& km = m.materials[a.material[i]];
     kinetic +=
@@ -1151,15 +1146,20 @@ const EnergyLedger& Solver::update_energy() {
       const KernelMaterial& mj = m.materials[a.material[p.j[k]]];
       const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
       elastic += 0.5 * S * p.contact_gap_m[k] * p.sigma[k] * p.sigma[k] / mc;
+      // The tangential spring of a frictional contact, S·r0·τ²/(4g) (Δτ = 2g·Δl/r0).
+      if (p.tau[k] != 0.0)
+        elastic += S * p.contact_gap_m[k] * p.tau[k] * p.tau[k] /
+                   (4.0 * harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa));
     }
   }
-  for (double w : p.plastic_work) plastic += w;
+  for (double w : p.slip_work) friction += w;
   for (double e : m.contacts.energy) elastic += e;
   for (const auto& c : m.cylinders) elastic += c.contact_energy_J_per_m;
   energy_.kinetic = kinetic;
   energy_.elastic = elastic;
   energy_.plastic = plastic;
   energy_.damping = damping;
+  energy_.friction = friction;
   if (!std::isfinite(kinetic) || !std::isfinite(elastic)) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "NaN or infinite energy at step %ld (t = %.6g s)", steps_,

@@ -126,6 +126,7 @@ class Solver {
   bool any_plastic_ = false;
   bool contacts_dirty_ = true;
   double cylinder_travel_since_rebuild_ = 0;
+  double contact_slip_work_ = 0;           ///< cumulative slip work of the cell-list contacts (J/m)
   std::vector<std::uint32_t> prescribed_;  ///< automata with a prescribed component
   std::vector<double> grip_fx_, grip_fy_;  ///< their grip forces of the last step
   std::unique_ptr<SixSlots> six_;          ///< fixed six-slot view of the lattice pairs

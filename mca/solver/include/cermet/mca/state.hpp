@@ -54,7 +54,9 @@ struct AutomatonArrays {
   std::vector<std::uint8_t> yielded;                                ///< yielded in the current step
   std::vector<std::uint16_t> broken_bonds;
   std::vector<std::uint8_t> failed;  ///< exceeded its ultimate strain: all bonds released
-  // Cumulative dissipation per automaton (summed in id order for the ledger).
+  // Cumulative dissipation per automaton (J per m thickness; summed in id order for the ledger).
+  // plastic_work: Σ_steps Ω·σ:Δε_p of the automaton's return map, never negative and never
+  // decreasing (docs/theory/plastic-dissipation.md §2); damping_work: what damping took.
   std::vector<double> plastic_work, damping_work;
   // Adjacency: CSR into pair slots. Each entry is a pair index; the top bit says that this
   // automaton is the pair's j.
@@ -82,7 +84,9 @@ struct PairArrays {
   std::vector<double> contact_gap_m;  ///< unlinked: unstressed contact distance r0
   std::vector<std::uint8_t> state;    ///< PairState
   std::vector<std::uint8_t> type;     ///< mixture::PairType
-  std::vector<double> plastic_work;   ///< energy the plastic return removed from the bond (J/m)
+  /// Unlinked pairs in contact: cumulative friction (slip) work S·|τ|·|Δs| (J/m), never negative
+  /// (docs/theory/plastic-dissipation.md §4).
+  std::vector<double> slip_work;
   // Per-pair results gathered by the automata: force on i (j receives the opposite), torques.
   std::vector<double> fx, fy, torque_i, torque_j;
 
