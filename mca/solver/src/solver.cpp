@@ -569,8 +569,12 @@ void Solver::step_impl() {
             if constexpr (Flags::plane_strain) {
               a_szz[i] = t.zz;
             } else {
-              // The in-plane mean drops with the centre mode: keep the tracked σ_mean with it.
-              a_mean_stress[i] -= (2.0 / 3.0) * r.centre * (1.0 - r.centre_scale);
+              // The in-plane mean relaxes with the centre mode: the tracked σ_mean, a state of
+              // the ledger's many-body energy only (the forces use its increments), relaxes by the
+              // same factor. Subtracting the tensor's drop instead over-corrects where σ_mean is
+              // not (2/3)·centre (missing faces, cylinder contacts) and let the stored energy grow
+              // with each return (docs/theory/plastic-dissipation.md §3).
+              a_mean_stress[i] *= r.centre_scale;
             }
             const double dep = r.plastic_strain_increment;
             a_eq_plastic_strain[i] += dep;
