@@ -15,6 +15,7 @@ add_library(cermet_mca
   src/solver.cpp
   src/state.cpp
   src/uniaxial.cpp
+  src/velocity_program.cpp
   src/wavefront.cpp)
 # The time step's loops gather automaton data through pair indices. Auto-vectorised (AVX-512
 # gathers) they ran 1.2-2x slower than scalar on this machine's CPU (pair update 0.97 s vs 0.53 s,

@@ -48,6 +48,24 @@ TEST(McaCli, TensionSceneFollowsTheBindersResponse) {
   EXPECT_NEAR(res["peak_stress_MPa"].get<double>(), 358.7, 0.02 * 358.7);
 }
 
+TEST(McaCli, BadUniaxialProgramsAreInputErrorsNamingTheKey) {
+  // A repeated waypoint, a move shorter than its ramps (0.01 → 0.0099 at 1 m/s and 20 ns ramps
+  // needs 1.4e-3), a value outside [-1, 1] and a word: each exits 2 with one line and no output.
+  int k = 0;
+  for (const char* program : {"0.01,0.01", "0.01,0.0099", "0.01,2", "0.01,unload"}) {
+    const fs::path out = scratch("mca_program_" + std::to_string(k));
+    const auto r = run(kBin,
+                       "--scene " + (kScenes / "uniaxial_tension.ini").string() +
+                           " --set uniaxial.program=" + program + " --out " + out.string(),
+                       "program_" + std::to_string(k++));
+    EXPECT_EQ(r.exit_code, 2) << program;
+    ASSERT_EQ(r.stderr_lines.size(), 1u) << program;
+    EXPECT_NE(r.stderr_lines[0].find("uniaxial.program"), std::string::npos) << r.stderr_lines[0];
+    EXPECT_NE(r.stderr_lines[0].find("[-1, 1]"), std::string::npos) << r.stderr_lines[0];
+    EXPECT_TRUE(empty_or_absent(out)) << program;
+  }
+}
+
 TEST(McaCli, UnknownKeyIsAnInputErrorAndWritesNothing) {
   const fs::path out = scratch("mca_badkey");
   const auto r = run(kBin,

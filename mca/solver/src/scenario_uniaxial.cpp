@@ -1,8 +1,12 @@
-// Uniaxial tension or compression between flat grips, and the patch test under prescribed
-// affine boundary motion.
+// Uniaxial tension or compression between flat grips (at a constant rate, or following a
+// load–unload–reload program of grip strains), and the patch test under prescribed affine
+// boundary motion.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+
+#include "cermet/io/errors.hpp"
 
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/scenarios.hpp"
@@ -21,7 +25,12 @@ class UniaxialScenario : public Scenario {
         grip_width_m_(p.real("uniaxial.grip_width_um") * 1e-6),
         max_strain_(p.real("uniaxial.max_strain")),
         ramp_s_(p.real("uniaxial.ramp_time_ns") * 1e-9),
-        failure_drop_(p.real("uniaxial.failure_drop")) {}
+        failure_drop_(p.real("uniaxial.failure_drop")) {
+    if (p.has("uniaxial.program")) {
+      waypoints_ = p.real_list("uniaxial.program");
+      program_origin_ = p.origin("uniaxial.program");
+    }
+  }
 
   std::string name() const override {
     return tension_ ? "uniaxial tension" : "uniaxial compression";
@@ -30,28 +39,60 @@ class UniaxialScenario : public Scenario {
   void setup(Model& model, SolverSettings& settings) override {
     attach_uniaxial_grips(model, {grip_width_m_, velocity_, tension_});
     settings.load_ramp_time_s = ramp_s_;
-  }
-  void start(const Solver& s) override { gauge_ = std::make_unique<UniaxialGauge>(s.model()); }
-
-  double expected_duration_s(const Solver& s) const override {
     double xmin = 1e300, xmax = -1e300;
-    for (double x : s.model().automata.ref_x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-    return max_strain_ * (xmax - xmin) / velocity_ + 0.5 * ramp_s_;
+    for (double x : model.automata.ref_x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+    length_m_ = xmax - xmin;
+    if (waypoints_.empty()) return;
+    // Grip strain = change of the grips' distance over the distance of the outermost automata;
+    // each grip moves at half the separation speed (docs/theory/plastic-dissipation.md §6).
+    try {
+      program_ = std::make_shared<VelocityProgram>(
+          VelocityProgram::from_waypoints(waypoints_, velocity_ / length_m_, ramp_s_));
+    } catch (const std::invalid_argument& e) {
+      throw io::InputError(io::input_message(
+          program_origin_, "uniaxial.program", e.what(),
+          "grip strains in [-1, 1], each different from the one before, every move at least as "
+          "long as its transitions (uniaxial.ramp_time_ns) need"));
+    }
+    settings.velocity_program = program_;
+  }
+  void start(const Solver& s) override {
+    gauge_ = std::make_unique<UniaxialGauge>(s.model());
+    const auto& a = s.model().automata;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a.group[i] == kLeftGrip && left_grip_ < 0) left_grip_ = long(i);
+      if (a.group[i] == kRightGrip && right_grip_ < 0) right_grip_ = long(i);
+    }
+  }
+
+  double expected_duration_s(const Solver&) const override {
+    if (program_) return program_->end_time_s();
+    return max_strain_ * length_m_ / velocity_ + 0.5 * ramp_s_;
   }
   std::vector<std::string> columns() const override {
-    return {"axial_strain", "lateral_strain", "stress_grips_MPa", "stress_tensor_MPa"};
+    return {"axial_strain", "lateral_strain", "stress_grips_MPa", "stress_tensor_MPa",
+            "grip_strain"};
   }
   std::vector<double> observe(const Solver& s) override {
     last_ = gauge_->read(s);
+    const auto& a = s.model().automata;
+    // In the mode's sense (positive = tension for tension, approach for compression).
+    grip_strain_ = (tension_ ? 1.0 : -1.0) *
+                   (a.ux[std::size_t(right_grip_)] - a.ux[std::size_t(left_grip_)]) / length_m_;
+    // Virgin loading: the grips are as far along the mode's sense as they have ever been (a
+    // program's unloading and reloading below that are not failure, nor the elastic fit).
+    const bool virgin = grip_strain_ >= max_grip_strain_;
+    max_grip_strain_ = std::max(max_grip_strain_, grip_strain_);
+    if (!virgin) unloaded_ = true;
     const double sigma = tension_ ? last_.stress_Pa : -last_.stress_Pa;
     if (sigma > peak_) {
       peak_ = sigma;
       strain_at_peak_ = std::abs(last_.axial_strain);
     }
-    // Apparent modulus: least-squares slope over 1e-4 ≤ |ε| ≤ 5e-4, elastic for both phases
-    // (NiCr yields at 1.7e-3, TiC breaks at 4.4e-3).
+    // Apparent modulus: least-squares slope over 1e-4 ≤ |ε| ≤ 5e-4 of the first loading, elastic
+    // for both phases (NiCr yields at 1.7e-3, TiC breaks at 4.4e-3).
     const double e = std::abs(last_.axial_strain);
-    if (e >= 1e-4 && e <= 5e-4) {
+    if (!unloaded_ && e >= 1e-4 && e <= 5e-4) {
       fit_[0] += last_.axial_strain;
       fit_[1] += last_.stress_Pa;
       fit_[2] += last_.axial_strain * last_.axial_strain;
@@ -61,11 +102,12 @@ class UniaxialScenario : public Scenario {
         apparent_modulus_ =
             (fit_[4] * fit_[3] - fit_[0] * fit_[1]) / (fit_[4] * fit_[2] - fit_[0] * fit_[0]);
     }
-    if (!s.breaks().empty() && sigma < (1.0 - failure_drop_) * peak_) failed_ = true;
+    if (virgin && !s.breaks().empty() && sigma < (1.0 - failure_drop_) * peak_) failed_ = true;
     return {last_.axial_strain, last_.lateral_strain, last_.stress_Pa / 1e6,
-            last_.mean_tensor_sxx_Pa / 1e6};
+            last_.mean_tensor_sxx_Pa / 1e6, grip_strain_};
   }
-  double progress(const Solver&) const override {
+  double progress(const Solver& s) const override {
+    if (program_) return std::min(1.0, s.time_s() / program_->end_time_s());
     return std::min(1.0, std::abs(last_.axial_strain) / max_strain_);
   }
   bool finished(const Solver& s) const override { return failed_ || progress(s) >= 1.0; }
@@ -82,16 +124,34 @@ class UniaxialScenario : public Scenario {
             {"final_axial_strain", last_.axial_strain},
             {"final_lateral_strain", last_.lateral_strain},
             {"failed", failed_},
-            {"stop_rule", failed_ ? "stress fell below (1 - uniaxial.failure_drop) x peak after "
-                                    "bonds broke"
-                                  : "uniaxial.max_strain reached"},
+            {"stop_rule", failed_    ? "stress fell below (1 - uniaxial.failure_drop) x peak after "
+                                       "bonds broke"
+                          : program_ ? "uniaxial.program completed"
+                                     : "uniaxial.max_strain reached"},
+            {"program", program_json()},
             {"effective_height_um", gauge_->effective_height_m() * 1e6},
             {"broken_bonds", s.breaks().size()}};
   }
 
  private:
+  nlohmann::json program_json() const {
+    if (!program_) return nullptr;
+    nlohmann::json times = nlohmann::json::array();
+    for (double t : program_->waypoint_times_s()) times.push_back(t * 1e6);
+    return {{"grip_strain_waypoints", program_->waypoints()},
+            {"waypoint_times_us", times},
+            {"end_time_us", program_->end_time_s() * 1e6}};
+  }
+
   bool tension_;
   double velocity_, grip_width_m_, max_strain_, ramp_s_, failure_drop_;
+  std::vector<double> waypoints_;
+  std::string program_origin_;
+  std::shared_ptr<VelocityProgram> program_;
+  double length_m_ = 0;
+  long left_grip_ = -1, right_grip_ = -1;
+  double grip_strain_ = 0, max_grip_strain_ = 0;
+  bool unloaded_ = false;
   std::unique_ptr<UniaxialGauge> gauge_;
   UniaxialGauge::Reading last_;
   double peak_ = 0, strain_at_peak_ = 0, apparent_modulus_ = 0;
@@ -197,7 +257,14 @@ void declare_uniaxial_parameters(io::ParameterSchema& s) {
   s.choice("uniaxial.mode", "tension", {"tension", "compression"}, "Grips separate or approach");
   s.real("uniaxial.velocity_m_per_s", 1.0, 0.0, 1e3, "m/s", "Grip separation speed", true);
   s.real("uniaxial.grip_width_um", 0.3, 0.0, 1e4, "um", "Width of each grip zone", true);
-  s.real("uniaxial.max_strain", 0.02, 0.0, 1.0, "", "Stop at this axial gauge strain", true);
+  s.real("uniaxial.max_strain", 0.02, 0.0, 1.0, "",
+         "Stop at this axial gauge strain (constant rate; not used with uniaxial.program)", true);
+  s.real_list("uniaxial.program", "", -1.0, 1.0, "",
+              "Load-unload-reload: grip strains (grip distance change over the length between "
+              "the outermost automata, positive in the mode's sense) visited in turn at "
+              "uniaxial.velocity_m_per_s, e.g. 0.01, 0.008, 0.02; reversals and the start and "
+              "stop take uniaxial.ramp_time_ns (half-cosine); absent: constant rate")
+      .optional();
   s.real("uniaxial.ramp_time_ns", 20.0, 0.0, 1e9, "ns", "Half-cosine ramp of the grip speed");
   s.real("uniaxial.failure_drop", 0.5, 0.0, 1.0, "",
          "Stop when, after bonds broke, the stress fell by this fraction of its peak", true);

@@ -295,6 +295,7 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
 Solver::~Solver() = default;
 
 double Solver::load_factor() const {
+  if (settings_.velocity_program) return settings_.velocity_program->factor(time_s_);
   const double T = settings_.load_ramp_time_s;
   if (T <= 0 || time_s_ >= T) return 1.0;
   return 0.5 * (1.0 - std::cos(M_PI * time_s_ / T));

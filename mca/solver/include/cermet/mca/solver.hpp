@@ -16,6 +16,7 @@
 #include "cermet/mca/energy.hpp"
 #include "cermet/mca/fracture_record.hpp"
 #include "cermet/mca/model.hpp"
+#include "cermet/mca/velocity_program.hpp"
 
 namespace cermet::mca {
 
@@ -26,6 +27,8 @@ struct SolverSettings {
   double friction_coefficient = 0.3;  ///< μ of unlinked contacts (effects.friction)
   double contact_skin = 0.3;          ///< cell-list skin, fraction of d
   double load_ramp_time_s = 0;        ///< half-cosine ramp of prescribed velocities
+  /// When set, prescribed velocities follow it instead of the ramp (load–unload–reload).
+  std::shared_ptr<const VelocityProgram> velocity_program;
   int threads = 1;
   /// Smallest chunk of the fused sweep (automata; wavefront.hpp). Results do not depend on it
   /// (a test runs one chunk for all the automata against the default); the speed does.
@@ -70,7 +73,8 @@ class Solver {
   double time_s() const { return time_s_; }
   long step_count() const { return steps_; }
   double time_step_s() const { return dt_; }
-  double load_factor() const;  ///< ramp factor of prescribed velocities now (0…1)
+  /// Factor of the prescribed velocities now: the ramp (0…1), or the velocity program's f(t).
+  double load_factor() const;
 
   /// Recomputes kinetic and elastic energy and checks for NaN and blow-up (io::NumericalError).
   const EnergyLedger& update_energy();
