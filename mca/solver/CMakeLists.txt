@@ -1,6 +1,7 @@
 # The MCA solver library: automata on a hexagonal packing, pairs, many-body forces, plasticity,
 # fracture, contacts, rigid bodies, the time step and its observers.
 add_library(cermet_mca
+  src/bending_gauges.cpp
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp

@@ -3,10 +3,14 @@
 //   deflection f = mandrel travel after first contact;  bending angle α = 2·arctan(2f/L);
 //   flexural stress σ_f = 3FL/(2bh²), F the mandrel force per unit thickness; normalised by σ_t
 //   of the binder (paper Fig. 6);
-//   strength = peak normalised stress; critical angle = α at the start of main-crack propagation,
-//   by the rule "the load has fallen bending.critical_load_drop below its peak" (default 10 %);
+//   strength = peak normalised stress; critical angle = α at the start of fracture-driven load
+//   loss, by the rule "with bonds broken, the load has fallen bending.critical_load_drop below its
+//   peak" (default 10 %; none without broken bonds);
 //   fracture energy = area under normalised stress vs α (degrees) from 0 to failure, failure being
 //   the load falling to bending.stop_load_fraction of its peak (or the angle limit).
+// The cylinders push the specimen through Winkler pads (docs/theory/load-points.md §2); beside
+// the mandrel travel the run reports the beam's own deflection, the plastic work near the load
+// points and in the span, breaks by cause, and the load curve's straightness (§3–§6).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +18,7 @@
 #include <fstream>
 #include <optional>
 
+#include "cermet/mca/bending_gauges.hpp"
 #include "cermet/mca/interface_metrics.hpp"
 #include "cermet/mca/pictures.hpp"
 #include "cermet/mca/scenario.hpp"
@@ -43,6 +48,17 @@ class BendingScenario : public Scenario {
     strength_ratio_ = p.real("interface.strength_ratio");
     load_point_clearance_m_ = p.real("bending.metric_clearance_um") * 1e-6;
     normalising_stress_Pa_ = mixture::read_material_law(p).binder.tensile_strength_Pa();
+    const std::string contact = p.text("bending.load_contact");
+    law_ = contact == "patch" ? CylinderContactLaw::LoadPatch
+           : contact == "pad" ? CylinderContactLaw::WinklerPad
+                              : CylinderContactLaw::AutomatonPenalty;
+    pad_stiffness_Pa_per_m_ = p.real("bending.pad_stiffness_GPa_per_um") * 1e15;
+    patch_half_width_m_ = p.real("bending.patch_half_width_um") * 1e-6;
+    patch_stiffness_Pa_ = p.real("bending.patch_stiffness_GPa") * 1e9;
+    if (law_ == CylinderContactLaw::LoadPatch && fixture_.friction_coefficient > 0)
+      p.fail("bending.friction", "the load patch is frictionless",
+             "0 with bending.load_contact = patch");
+    load_point_distance_m_ = p.real("bending.load_point_distance_um") * 1e-6;
     snapshot_angles_deg_.push_back(fixture_.comparison_angle_deg);
     std::sort(snapshot_angles_deg_.begin(), snapshot_angles_deg_.end());
     snapshot_angles_deg_.erase(
@@ -65,16 +81,32 @@ class BendingScenario : public Scenario {
     const double xc = 0.5 * (xmin + xmax);
     // Cylinders start touching the nearest automaton exactly (no gap: a gap would let the
     // specimen move freely first and then be struck; no overlap: no initial force).
+    // A load patch's flat shoe starts touching the highest (lowest) automaton under it: the
+    // mean penetration starts at zero (load-points.md §2).
+    const bool patch = law_ == CylinderContactLaw::LoadPatch;
     const auto touching_height = [&](double cx, double radius, bool above) {
       const double reach = radius + half;
       double y = above ? -1e300 : 1e300;
       for (std::size_t i = 0; i < a.size(); ++i) {
         const double dx = a.ref_x[i] - cx;
-        if (std::abs(dx) >= reach) continue;
-        const double dy = std::sqrt(reach * reach - dx * dx);
+        if (std::abs(dx) >= (patch ? patch_half_width_m_ : reach)) continue;
+        const double dy = patch ? reach : std::sqrt(reach * reach - dx * dx);
         y = above ? std::max(y, a.ref_y[i] + dy) : std::min(y, a.ref_y[i] - dy);
       }
       return y;
+    };
+    // Patches and pads touch the specimen's surface facing them (load-points.md §2, §4); a pad's
+    // automaton carries a face of one column spacing d.
+    const auto padded = [&](RigidCylinder& c, bool top) {
+      c.law = law_;
+      if (law_ == CylinderContactLaw::AutomatonPenalty) return;
+      c.pad_stiffness_Pa_per_m = pad_stiffness_Pa_per_m_;
+      c.face_length_m = model.geometry().size_m;
+      c.patch_half_width_m = patch_half_width_m_;
+      c.patch_stiffness_Pa = patch_stiffness_Pa_;
+      c.inward_x = 0.0;
+      c.inward_y = top ? -1.0 : 1.0;
+      c.surface = exposed_surface(model, top);
     };
     for (int side : {-1, 1}) {
       RigidCylinder support;
@@ -82,6 +114,7 @@ class BendingScenario : public Scenario {
       support.centre_x_m = xc + side * 0.5 * fixture_.span_m;
       support.centre_y_m = touching_height(support.centre_x_m, fixture_.support_radius_m, false);
       support.radius_m = fixture_.support_radius_m;
+      padded(support, false);
       model.cylinders.push_back(support);
     }
     RigidCylinder mandrel;
@@ -90,8 +123,10 @@ class BendingScenario : public Scenario {
     mandrel.centre_y_m = touching_height(xc, fixture_.mandrel_radius_m, true);
     mandrel.radius_m = fixture_.mandrel_radius_m;
     mandrel.velocity_y_m_per_s = -fixture_.velocity_m_per_s;
+    padded(mandrel, true);
     model.cylinders.push_back(mandrel);
     mandrel_index_ = model.cylinders.size() - 1;
+    beam_gauge_ = BeamDeflectionGauge(model, xc, fixture_.span_m);
     settings.load_ramp_time_s = fixture_.ramp_time_s;
     if (quasi_static_start_) start_with_beam_velocity_field(model, xc, 0.5 * (ymin + ymax));
     if (fixture_.friction_coefficient > 0) {
@@ -107,8 +142,11 @@ class BendingScenario : public Scenario {
   }
 
   std::vector<std::string> columns() const override {
-    return {"deflection_um", "bending_angle_deg", "force_N_per_m", "normalized_stress",
-            "mandrel_contacts"};
+    return {"deflection_um",          "bending_angle_deg",
+            "force_N_per_m",          "normalized_stress",
+            "mandrel_contacts",       "beam_deflection_um",
+            "beam_bending_angle_deg", "plastic_near_cylinders_J_per_m",
+            "plastic_span_J_per_m"};
   }
 
   std::vector<double> observe(const Solver& s) override {
@@ -117,12 +155,17 @@ class BendingScenario : public Scenario {
     if (contact_travel_ < 0 && m.contacts > 0) contact_travel_ = m.travel_m;
     const double f = contact_travel_ < 0 ? 0.0 : m.travel_m - contact_travel_;
     alpha_ = fixture_.bending_angle_rad(f);
+    const double w = beam_gauge_.deflection_m(s.model());
+    const double alpha_beam = fixture_.bending_angle_rad(w);
+    const PlasticWorkSplit plastic = plastic_work_split(s.model(), load_point_distance_m_);
+    tally_.update(s.model(), s.breaks());
     const double sn =
         fixture_.flexural_stress_Pa(force_, specimen_.height_m) / normalising_stress_Pa_;
     // Fracture energy: trapezoid of σ_f/σ_t over α in degrees, until failure.
     if (!failed_ && !curve_.empty())
       energy_ += 0.5 * (sn + curve_.back().second) * (alpha_ - curve_.back().first) / kDeg;
     curve_.emplace_back(alpha_, sn);
+    samples_.push_back({alpha_, alpha_beam, f, w, force_, sn});
     if (sn > raw_peak_) raw_peak_ = sn;
     // The rules act on the load averaged over a window of bending.smoothing_deg: the mandrel
     // touches a few automata at a time and the specimen rings, so the raw load jitters by a few
@@ -137,17 +180,37 @@ class BendingScenario : public Scenario {
     if (smoothed_ > peak_) {
       peak_ = smoothed_;
       alpha_at_peak_ = smoothed_alpha;
+      // The sample at which the smoothed peak is reached (load-points.md §6).
+      const EnergyLedger& e = s.energy();
+      at_peak_ = {{"bending_angle_deg", alpha_ / kDeg},
+                  {"beam_bending_angle_deg", alpha_beam / kDeg},
+                  {"kinetic_J_per_m", e.kinetic},
+                  {"external_work_J_per_m", e.external_work},
+                  {"kinetic_to_external_work", e.external_work > 0
+                                                   ? nlohmann::json(e.kinetic / e.external_work)
+                                                   : nlohmann::json(nullptr)},
+                  {"plastic_work", plastic.to_json()}};
     }
-    smoothed_curve_.emplace_back(smoothed_alpha, smoothed_);
-    const bool cracking = !s.breaks().empty();
-    if (!failed_ && cracking && smoothed_ < stop_fraction_ * peak_) {
+    const long broken_now = tally_.total();
+    smoothed_curve_.push_back({smoothed_alpha, smoothed_, broken_now});
+    if (!failed_ && broken_now > 0 && smoothed_ < stop_fraction_ * peak_) {
       failed_ = true;
       failure_alpha_ = smoothed_alpha;
-      broken_at_failure_ = s.broken_by_type();
+      tally_at_failure_ = tally_;
+      plastic_at_failure_ = plastic;
     }
+    plastic_now_ = plastic;
     if (!comparison_captured_ && alpha_ >= fixture_.comparison_angle_deg * kDeg)
       capture_comparison(s);
-    return {f * 1e6, alpha_ / kDeg, force_, sn, double(m.contacts)};
+    return {f * 1e6,
+            alpha_ / kDeg,
+            force_,
+            sn,
+            double(m.contacts),
+            w * 1e6,
+            alpha_beam / kDeg,
+            plastic.near_cylinders_J_per_m,
+            plastic.span_J_per_m};
   }
 
   double progress(const Solver&) const override {
@@ -183,14 +246,35 @@ class BendingScenario : public Scenario {
   }
 
   /// Critical angle: after the global peak of the smoothed load, the first angle at which it
-  /// has fallen critical_drop below that peak — the start of main-crack propagation. (A drop
-  /// before the global peak, e.g. early debonding from which the load recovers, does not count.)
-  double critical_angle_rad() const {
+  /// has fallen critical_drop below that peak with bonds broken — the start of fracture-driven
+  /// load loss. (A drop before the global peak, e.g. early debonding from which the load
+  /// recovers, does not count; nor does a drop without any broken bond, which is yielding or
+  /// ringing.) Negative when there is none; `reason` says why.
+  double critical_angle_rad(std::string& reason) const {
     bool after_peak = false;
-    for (const auto& [a, v] : smoothed_curve_) {
+    double unbroken_drop = -1;
+    for (const auto& [a, v, broken] : smoothed_curve_) {
       if (a >= alpha_at_peak_ && v >= peak_) after_peak = true;
-      if (after_peak && v < (1.0 - critical_drop_) * peak_) return a;
+      if (!after_peak || !(v < (1.0 - critical_drop_) * peak_)) continue;
+      if (broken > 0) {
+        reason =
+            "the load fell below the threshold with " + std::to_string(broken) + " bond(s) broken";
+        return a;
+      }
+      if (unbroken_drop < 0) unbroken_drop = a;
     }
+    char buf[256];
+    if (tally_.total() == 0) {
+      std::snprintf(
+          buf, sizeof buf, "no bond broke by the end of the run (%.3g deg)%s", alpha_ / kDeg,
+          unbroken_drop >= 0 ? "; the load fell below the threshold without fracture" : "");
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "with bonds broken, the load did not fall below the threshold after its peak "
+                    "by the end of the run (%.3g deg)",
+                    alpha_ / kDeg);
+    }
+    reason = buf;
     return -1.0;
   }
 
@@ -221,15 +305,29 @@ class BendingScenario : public Scenario {
     }
   }
 
-  nlohmann::json results(const Solver& s) const override {
-    const double critical_alpha_ = critical_angle_rad();
-    const auto broken = failed_ ? broken_at_failure_ : s.broken_by_type();
-    const long total = broken[0] + broken[1] + broken[2] + broken[3];
+  nlohmann::json results(const Solver&) const override {
+    std::string critical_note;
+    const double critical_alpha = critical_angle_rad(critical_note);
+    const BreakTally& tally = failed_ ? tally_at_failure_ : tally_;
+    const long total = tally.total();
     nlohmann::json by_type;
     for (int t = 0; t < mixture::kPairTypeCount; ++t)
-      by_type[mixture::to_string(mixture::PairType(t))] = broken[std::size_t(t)];
-    const double interface_share = total ? double(broken[2]) / double(total) : 0.0;
+      by_type[mixture::to_string(mixture::PairType(t))] = tally.by_type(t);
+    const auto interface_t = int(mixture::PairType::Interface);
+    // Interfacial fracture is debonding: Drucker–Prager breaks of interface bonds. The interface
+    // bonds a binder automaton loses when it reaches its ultimate strain are binder failure,
+    // counted apart (load-points.md §6).
+    const double interface_share =
+        total ? double(tally.bonds(BreakCause::DruckerPrager, interface_t)) / double(total) : 0.0;
+    const double interface_share_all =
+        total ? double(tally.by_type(interface_t)) / double(total) : 0.0;
+    long ultimate_bonds = 0;
+    for (int t = 0; t < mixture::kPairTypeCount; ++t)
+      ultimate_bonds += tally.bonds(BreakCause::UltimateStrain, t);
     const auto slopes = loading_slopes();
+    const auto number = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
     return {
         {"strength_normalized", peak_},
         {"strength_rule", "peak of the load averaged over bending.smoothing_deg"},
@@ -238,11 +336,13 @@ class BendingScenario : public Scenario {
         {"normalizing_stress_MPa", normalising_stress_Pa_ / 1e6},
         {"angle_at_peak_deg", alpha_at_peak_ / kDeg},
         {"critical_angle_deg",
-         critical_alpha_ >= 0 ? nlohmann::json(critical_alpha_ / kDeg) : nlohmann::json(nullptr)},
+         critical_alpha >= 0 ? nlohmann::json(critical_alpha / kDeg) : nlohmann::json(nullptr)},
+        {"critical_angle_note", critical_note},
         {"critical_angle_rule",
          "first bending angle after the peak at which the mandrel load (averaged over "
          "bending.smoothing_deg) has fallen " +
-             std::to_string(int(std::lround(critical_drop_ * 100))) + " % below its peak"},
+             std::to_string(int(std::lround(critical_drop_ * 100))) +
+             " % below its peak with at least one bond broken; none without broken bonds"},
         {"fracture_energy_normalized_deg", energy_},
         {"fracture_energy_rule",
          "area under sigma_f/sigma_t^binder vs bending angle (deg) from 0 until the load fell to " +
@@ -254,12 +354,44 @@ class BendingScenario : public Scenario {
         {"final_angle_deg", alpha_ / kDeg},
         {"broken_bonds_at_failure", by_type},
         {"broken_bonds_total", total},
+        {"broken_bonds_by_cause", tally.to_json()},
         {"interface_share", interface_share},
+        {"interface_share_rule",
+         "Drucker-Prager breaks of interface bonds / all broken bonds (at failure)"},
+        {"interface_share_all_causes", interface_share_all},
+        {"ultimate_strain_failures",
+         {{"automata", tally.failed_automata()},
+          {"automata_at_interface", tally.failed_at_interface()},
+          {"bonds", ultimate_bonds},
+          {"rule",
+           "automata whose equivalent plastic strain reached the ultimate strain (all their bonds "
+           "released); at_interface: those with a pair of interface or transition type"}}},
         {"fracture_mode", total == 0               ? "none"
                           : interface_share >= 0.5 ? "interfacial"
                                                    : "matrix"},
-        {"initial_slope_per_deg", slopes.first},
-        {"hardening_slope_per_deg", slopes.second},
+        {"initial_slope_per_deg", number(slopes.initial_by_travel)},
+        {"initial_slope_by_beam_deflection_per_deg", number(slopes.initial_by_beam)},
+        {"initial_stiffness_N_per_m_per_um",
+         {{"by_mandrel_travel", number(slopes.stiffness_by_travel)},
+          {"by_beam_deflection", number(slopes.stiffness_by_beam)},
+          {"rule",
+           "least squares of the mandrel force against the mandrel travel and against the beam "
+           "deflection over the samples below 30 % of the peak load (the initial-slope rule)"}}},
+        {"hardening_slope_per_deg", slopes.hardening},
+        {"at_peak", at_peak_},
+        {"kinetic_to_external_work_at_peak",
+         at_peak_.is_object() ? at_peak_["kinetic_to_external_work"] : nlohmann::json(nullptr)},
+        {"plastic_work",
+         {{"distance_um", load_point_distance_m_ * 1e6},
+          {"rule",
+           "sum of automata.plastic_work over the automata whose centre lies within distance_um "
+           "of a cylinder's surface (near_cylinders) and over the rest (span)"},
+          {"at_peak", at_peak_.is_object() ? at_peak_["plastic_work"] : nlohmann::json(nullptr)},
+          {"at_failure", failed_ ? plastic_at_failure_.to_json() : nlohmann::json(nullptr)},
+          {"final", plastic_now_.to_json()}}},
+        {"load_curve_linearity", linearity()},
+        {"load_jump", load_jump()},
+        {"load_contact", contact_json()},
         {"fixture", scene::to_json(fixture_)},
         {"comparison_state", comparison_},
     };
@@ -276,42 +408,128 @@ class BendingScenario : public Scenario {
   }
 
  private:
+  nlohmann::json contact_json() const {
+    switch (law_) {
+      case CylinderContactLaw::LoadPatch:
+        return {{"law", "patch"},
+                {"patch_half_width_um", patch_half_width_m_ * 1e6},
+                {"patch_stiffness_GPa", patch_stiffness_Pa_ * 1e-9}};
+      case CylinderContactLaw::WinklerPad:
+        return {{"law", "pad"}, {"pad_stiffness_GPa_per_um", pad_stiffness_Pa_per_m_ * 1e-15}};
+      case CylinderContactLaw::AutomatonPenalty:
+        break;
+    }
+    return {{"law", "automaton_penalty"}};
+  }
+
+  struct Slopes {
+    std::optional<double> initial_by_travel, initial_by_beam;      // σ_f/σ_t per degree
+    std::optional<double> stiffness_by_travel, stiffness_by_beam;  // N/m per μm
+    nlohmann::json hardening = nullptr;
+  };
+
   /// Slopes of the loading curve (normalised stress per degree of bending angle), by least
   /// squares on the raw curve up to the peak (or the end when there is none):
-  ///  * initial: the elastic part, below 30 % of the peak load;
+  ///  * initial: the elastic part, below 30 % of the peak load — against the bending angle of
+  ///    the mandrel travel and of the beam deflection, and as force per travel and per beam
+  ///    deflection (load-points.md §3);
   ///  * hardening: the part after the knee — from where the load first falls 10 % below the
   ///    initial line, skipping the first quarter of what follows (the knee itself), to the peak.
   ///    Null when the specimen failed before its loading curve bent over (no hardening part).
-  std::pair<nlohmann::json, nlohmann::json> loading_slopes() const {
+  Slopes loading_slopes() const {
     const double end = peak_ > 0 && failed_ ? alpha_at_peak_ : alpha_;
-    const auto fit = [&](auto&& take) -> std::optional<std::pair<double, double>> {
+    const auto fit = [&](auto&& x_of, auto&& y_of,
+                         auto&& take) -> std::optional<std::pair<double, double>> {
       double sx = 0, sy = 0, sxx = 0, sxy = 0;
       int n = 0;
-      for (const auto& [a, sn] : curve_) {
-        if (a > end) break;
-        if (!take(a, sn)) continue;
-        const double x = a / kDeg;
-        sx += x, sy += sn, sxx += x * x, sxy += x * sn, ++n;
+      for (const Sample& p : samples_) {
+        if (p.alpha > end) break;
+        if (!take(p)) continue;
+        const double x = x_of(p), y = y_of(p);
+        sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
       }
       if (n < 3) return std::nullopt;
       const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
       return std::pair{slope, (sy - slope * sx) / n};
     };
-    const auto initial = fit([&](double, double sn) { return sn > 0 && sn < 0.3 * peak_; });
-    if (!initial) return {nullptr, nullptr};
+    const auto elastic = [&](const Sample& p) { return p.sn > 0 && p.sn < 0.3 * peak_; };
+    const auto sn = [](const Sample& p) { return p.sn; };
+    const auto force = [](const Sample& p) { return p.force_N_per_m; };
+    Slopes out;
+    const auto initial = fit([](const Sample& p) { return p.alpha / kDeg; }, sn, elastic);
+    if (!initial) return out;
     const auto [s0, c0] = *initial;
+    out.initial_by_travel = s0;
+    if (const auto b = fit([](const Sample& p) { return p.alpha_beam / kDeg; }, sn, elastic))
+      out.initial_by_beam = b->first;
+    if (const auto k = fit([](const Sample& p) { return p.travel_m * 1e6; }, force, elastic))
+      out.stiffness_by_travel = k->first;
+    if (const auto k = fit([](const Sample& p) { return p.beam_m * 1e6; }, force, elastic))
+      out.stiffness_by_beam = k->first;
     double knee = -1;
-    for (const auto& [a, sn] : curve_) {
-      if (a > end) break;
-      if (sn > 0.3 * peak_ && sn < 0.9 * (s0 * a / kDeg + c0)) {
-        knee = a;
+    for (const Sample& p : samples_) {
+      if (p.alpha > end) break;
+      if (p.sn > 0.3 * peak_ && p.sn < 0.9 * (s0 * p.alpha / kDeg + c0)) {
+        knee = p.alpha;
         break;
       }
     }
-    if (knee < 0) return {s0, nullptr};
+    if (knee < 0) return out;
     const double from = knee + 0.25 * (end - knee);
-    const auto hardening = fit([&](double a, double) { return a >= from; });
-    return {s0, hardening ? nlohmann::json(hardening->first) : nlohmann::json(nullptr)};
+    const auto hardening = fit([](const Sample& p) { return p.alpha / kDeg; }, sn,
+                               [&](const Sample& p) { return p.alpha >= from; });
+    if (hardening) out.hardening = hardening->first;
+    return out;
+  }
+
+  /// Normalised stress at bending angle `alpha` (linear between samples); none beyond the run.
+  std::optional<double> load_at(double alpha) const {
+    for (std::size_t k = 1; k < samples_.size(); ++k) {
+      const Sample &a = samples_[k - 1], &b = samples_[k];
+      if (b.alpha < alpha) continue;
+      const double t = b.alpha > a.alpha ? (alpha - a.alpha) / (b.alpha - a.alpha) : 1.0;
+      return a.sn + t * (b.sn - a.sn);
+    }
+    return std::nullopt;
+  }
+
+  /// Straightness of the load curve over 0.1–1° (load-points.md §5): a least-squares line of
+  /// σ_f/σ_t against the bending angle over the samples in that range, its R², and the largest
+  /// deviation of a sample from it as a fraction of the load at 1°. Null when the run did not
+  /// reach 1°.
+  nlohmann::json linearity() const {
+    constexpr double from = 0.1, to = 1.0;
+    const auto at_end = load_at(to * kDeg);
+    if (!at_end || !(*at_end > 0)) return nullptr;
+    std::vector<std::pair<double, double>> xy;
+    for (const Sample& p : samples_)
+      if (p.alpha >= from * kDeg && p.alpha <= to * kDeg) xy.emplace_back(p.alpha / kDeg, p.sn);
+    const auto line = fit_straight_line(xy);
+    if (!line) return nullptr;
+    double worst = 0;
+    for (const auto& [x, y] : xy)
+      worst = std::max(worst, std::abs(y - (line->slope * x + line->intercept)));
+    return {{"range_deg", {from, to}},
+            {"r_squared", line->r_squared},
+            {"max_deviation_fraction", worst / *at_end},
+            {"slope_per_deg", line->slope},
+            {"samples", line->points},
+            {"load_at_1deg_normalized", *at_end}};
+  }
+
+  /// Largest jump of the load over 0–1° (bending_gauges.hpp, load-points.md §5) as a fraction of
+  /// the load at 1°. Null when the run did not reach 1°.
+  nlohmann::json load_jump() const {
+    const auto at_end = load_at(1.0 * kDeg);
+    if (!at_end || !(*at_end > 0)) return nullptr;
+    std::vector<std::pair<double, double>> xy;
+    for (const Sample& p : samples_) xy.emplace_back(p.alpha / kDeg, p.sn);
+    const auto [jump, at] = largest_jump(xy, 0.0, 1.0);
+    return {{"largest_fraction_of_load_at_1deg", jump / *at_end},
+            {"at_angle_deg", at},
+            {"rule",
+             "max over consecutive samples in 0-1 deg of |dF_k - (dF_(k-1) + dF_(k+1))/2| / "
+             "F(1 deg)"}};
   }
 
   /// The state at the comparison angle (paper Fig. 8, α = 3.5°): interface gradient metrics in
@@ -393,11 +611,26 @@ class BendingScenario : public Scenario {
   double contact_travel_ = -1;
   double force_ = 0, alpha_ = 0, peak_ = 0, alpha_at_peak_ = 0;
   double failure_alpha_ = -1, energy_ = 0;
-  std::vector<std::pair<double, double>> smoothed_curve_;
   double smoothing_rad_ = 0.25 * kDeg, smoothed_ = 0, raw_peak_ = 0;
   bool failed_ = false;
-  std::array<long, 4> broken_at_failure_{0, 0, 0, 0};
   std::vector<std::pair<double, double>> curve_;
+  // Load points and the beam's own deflection (load-points.md).
+  struct Sample {
+    double alpha, alpha_beam, travel_m, beam_m, force_N_per_m, sn;
+  };
+  struct SmoothedSample {
+    double alpha, value;
+    long broken;
+  };
+  std::vector<SmoothedSample> smoothed_curve_;
+  std::vector<Sample> samples_;
+  CylinderContactLaw law_ = CylinderContactLaw::LoadPatch;
+  double pad_stiffness_Pa_per_m_ = 0, patch_half_width_m_ = 0, patch_stiffness_Pa_ = 0;
+  double load_point_distance_m_ = 3e-6;
+  BeamDeflectionGauge beam_gauge_;
+  BreakTally tally_, tally_at_failure_;
+  PlasticWorkSplit plastic_now_, plastic_at_failure_;
+  nlohmann::json at_peak_ = nullptr;
 };
 
 }  // namespace
@@ -421,6 +654,27 @@ void declare_bending_scenario_parameters(io::ParameterSchema& s) {
   s.real("bending.metric_clearance_um", 3.0, 0.0, 1e5, "um",
          "Leave out automata within cylinder radius + this of the supports and the mandrel");
   s.real("bending.max_angle_deg", 20.0, 0.0, 90.0, "deg", "Stop at this bending angle", true);
+  // The load points (docs/theory/load-points.md).
+  s.choice("bending.load_contact", "patch", {"patch", "pad", "automaton_penalty"},
+           "How the cylinders push the specimen: patch = a load patch of half-width "
+           "bending.patch_half_width_um spreading the load over the surface automata with a "
+           "cos^2 weight; pad = a Winkler pad of bending.pad_stiffness_GPa_per_um on the faces "
+           "of the surface automata; automaton_penalty = the previous rule (each overlapped "
+           "automaton, a disc of radius d/2, pushed with its own face stiffness)");
+  s.real("bending.patch_half_width_um", 1.5, 0.0, 1e3, "um",
+         "Half-width w of the load patch (weight cos^2(pi s / 2w), full width at half weight w)",
+         true);
+  s.real("bending.patch_stiffness_GPa", 300.0, 0.0, 1e5, "GPa",
+         "Normal stiffness of the load patch: force per unit thickness per penetration (N/m per "
+         "m)",
+         true);
+  s.real("bending.pad_stiffness_GPa_per_um", 30.0, 0.0, 1e4, "GPa/um",
+         "Winkler modulus of the cylinders' pads (bending.load_contact = pad; pressure per "
+         "penetration, a layer of modulus E and thickness t: E/t)",
+         true);
+  s.real("bending.load_point_distance_um", 3.0, 0.0, 1e5, "um",
+         "Plastic work of automata within this distance of a cylinder's surface is reported as "
+         "the load points', the rest as the span's");
   s.real_list("bending.snapshot_angles_deg", "1, 2, 3.5, 5, 7, 9", 0.0, 90.0, "deg",
               "Bending angles of the crack-pattern snapshots (Fig. 7)");
 }

@@ -186,6 +186,43 @@ inline double volumetric_energy(const KernelMaterial& m, double mean_stress, dou
   return 0.5 * area * m.mean_coupling * mean_stress * mean_stress / m.mean_modulus_Pa;
 }
 
+/// The load patch of a cylinder (docs/theory/load-points.md §2): the shoe's mean penetration
+/// δ̄ = Σψ_i·δ_i/Σψ_i over its candidates and the exact gradient of ½·K·δ̄² on each of them, added
+/// to the automata's external forces (in candidate order) and, opposite, to the cylinder's.
+void push_with_load_patch(RigidCylinder& cyl, const AutomatonArrays& a, double half_size_m,
+                          std::vector<double>& ext_fx, std::vector<double>& ext_fy,
+                          std::vector<std::uint32_t>& touched) {
+  const double nx0 = cyl.inward_x, ny0 = cyl.inward_y, tx0 = -ny0, ty0 = nx0;
+  const double w = cyl.patch_half_width_m, reach = cyl.radius_m + half_size_m;
+  double sum_w = 0, sum_wd = 0;
+  for (const std::uint32_t i : cyl.candidates) {
+    const double X = a.ref_x[i] + a.ux[i] - cyl.centre_x_m;
+    const double Y = a.ref_y[i] + a.uy[i] - cyl.centre_y_m;
+    const double psi = patch_weight((tx0 * X + ty0 * Y) / w).value;
+    sum_w += psi;
+    sum_wd += psi * (reach - (nx0 * X + ny0 * Y));
+  }
+  const double mean = sum_w > 0 ? sum_wd / sum_w : 0.0;  // δ̄
+  if (!(mean > 0)) return;
+  const double scale = cyl.patch_stiffness_Pa * mean / sum_w;
+  for (const std::uint32_t i : cyl.candidates) {
+    const double X = a.ref_x[i] + a.ux[i] - cyl.centre_x_m;
+    const double Y = a.ref_y[i] + a.uy[i] - cyl.centre_y_m;
+    const PatchWeight psi = patch_weight((tx0 * X + ty0 * Y) / w);
+    if (psi.value == 0.0 && psi.slope == 0.0) continue;
+    const double excess = reach - (nx0 * X + ny0 * Y) - mean;  // δ_i − δ̄
+    const double fn = scale * psi.value, ft = -scale * excess * psi.slope / w;
+    const double fx = fn * nx0 + ft * tx0, fy = fn * ny0 + ft * ty0;
+    ++cyl.contacts;
+    touched.push_back(i);
+    ext_fx[i] += fx;
+    ext_fy[i] += fy;
+    cyl.force_x_N_per_m -= fx;
+    cyl.force_y_N_per_m -= fy;
+  }
+  cyl.contact_energy_J_per_m = 0.5 * cyl.patch_stiffness_Pa * mean * mean;
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------- construction --
@@ -820,7 +857,7 @@ void Solver::step_impl() {
     }
   }
 
-  // -- rigid cylinders: penalty contact with the automata near them ----------------------------
+  // -- rigid cylinders: contact with the automata near them (docs/theory/load-points.md) -------
   if (!m.cylinders.empty()) {
     PhaseTimer timer(phase_s_[int(Phase::RigidBodies)]);
     const double half = 0.5 * m.geometry().size_m;
@@ -832,7 +869,10 @@ void Solver::step_impl() {
       cyl.force_x_N_per_m = cyl.force_y_N_per_m = cyl.contact_energy_J_per_m = 0.0;
       cyl.contacts = 0;
       const double cvx = cyl.velocity_x_m_per_s * lf_mid, cvy = cyl.velocity_y_m_per_s * lf_mid;
-      for (std::size_t c = 0; c < cyl.candidates.size(); ++c) {
+      const bool pad = cyl.law == CylinderContactLaw::WinklerPad;
+      const bool patch = cyl.law == CylinderContactLaw::LoadPatch;
+      if (patch) push_with_load_patch(cyl, a, half, ext_fx_, ext_fy_, ext_touched_);
+      for (std::size_t c = 0; c < cyl.candidates.size() && !patch; ++c) {
         const std::uint32_t i = cyl.candidates[c];
         const double X = a.ref_x[i] + a.ux[i] - cyl.centre_x_m;
         const double Y = a.ref_y[i] + a.uy[i] - cyl.centre_y_m;
@@ -844,14 +884,25 @@ void Solver::step_impl() {
         }
         ++cyl.contacts;
         const KernelMaterial& mi = mat[a.material[i]];
-        // Face of the automaton compressed over its half size: σ = M·δ/(d/2), F = σ·S.
-        const double k_n = mi.contact_modulus_Pa * S / half;
+        double fn, k_t, stored;
+        if (pad) {
+          // The pad on the automaton's face (load-points.md §4): C1 in the penetration.
+          const PadFaceResponse r = pad_face_response(overlap, cyl.face_length_m, cyl.radius_m,
+                                                      cyl.pad_stiffness_Pa_per_m);
+          fn = r.force_N_per_m;
+          k_t = r.stiffness_Pa;  // the pad as stiff in shear as in compression (friction only)
+          stored = r.energy_J_per_m;
+        } else {
+          // Face of the automaton compressed over its half size: σ = M·δ/(d/2), F = σ·S.
+          const double k_n = mi.contact_modulus_Pa * S / half;
+          fn = k_n * overlap;
+          k_t = mi.shear_modulus_Pa * S / half;
+          stored = 0.5 * fn * overlap;
+        }
         const double nx = X / dist, ny = Y / dist;  // from the cylinder to the automaton
-        const double fn = k_n * overlap;
         double ft = 0;
         if (mu > 0) {
           const double vt = -(a.vx[i] - cvx) * ny + (a.vy[i] - cvy) * nx - a.omega[i] * half;
-          const double k_t = mi.shear_modulus_Pa * S / half;
           ft = std::clamp(cyl.candidate_tau[c] - k_t * vt * dt, -mu * fn, mu * fn);
           cyl.candidate_tau[c] = ft;
         }
@@ -862,7 +913,7 @@ void Solver::step_impl() {
         if constexpr (Flags::rotation) ext_torque_[i] += -half * ft;
         cyl.force_x_N_per_m -= fx;
         cyl.force_y_N_per_m -= fy;
-        cyl.contact_energy_J_per_m += 0.5 * fn * overlap;
+        cyl.contact_energy_J_per_m += stored;
       }
       // Work the cylinder did on the automata over this step (trapezoid in the force).
       energy_.external_work -=
@@ -971,6 +1022,7 @@ void Solver::fail_automata_beyond_ultimate_strain() {
       ev.j = p.j[k];
       ev.type = p.type[k];
       ev.cause = BreakCause::UltimateStrain;
+      ev.failed_automaton = std::uint32_t(i);
       ev.sigma_Pa = p.sigma[k];
       ev.tau_Pa = p.tau[k];
       breaks_.push_back(ev);
@@ -1029,10 +1081,19 @@ void Solver::rebuild_contacts() {
     std::vector<std::uint32_t> cand;
     std::vector<double> tau;
     std::size_t old = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    // A cylinder with a surface list touches only those automata (in id order, as the list); a
+    // load patch those of them within its half-width (plus the skin) along its tangent.
+    const bool listed = !cyl.surface.empty();
+    const bool patch = cyl.law == CylinderContactLaw::LoadPatch;
+    const double reach_t = cyl.patch_half_width_m + settings_.contact_skin * d;
+    const std::size_t count = listed ? cyl.surface.size() : n;
+    for (std::size_t s = 0; s < count; ++s) {
+      const std::size_t i = listed ? cyl.surface[s] : s;
       const double X = a.ref_x[i] + a.ux[i] - cyl.centre_x_m,
                    Y = a.ref_y[i] + a.uy[i] - cyl.centre_y_m;
-      if (X * X + Y * Y > lim * lim) continue;
+      if (patch ? std::abs(-cyl.inward_y * X + cyl.inward_x * Y) > reach_t
+                : X * X + Y * Y > lim * lim)
+        continue;
       while (old < cyl.candidates.size() && cyl.candidates[old] < i) ++old;
       cand.push_back(std::uint32_t(i));
       tau.push_back(old < cyl.candidates.size() && cyl.candidates[old] == i ? cyl.candidate_tau[old]
