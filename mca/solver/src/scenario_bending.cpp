@@ -389,7 +389,7 @@ class BendingScenario : public Scenario {
           {"at_peak", at_peak_.is_object() ? at_peak_["plastic_work"] : nlohmann::json(nullptr)},
           {"at_failure", failed_ ? plastic_at_failure_.to_json() : nlohmann::json(nullptr)},
           {"final", plastic_now_.to_json()}}},
-        {"load_curve_linearity", linearity()},
+        {"load_linearity", linearity()},
         {"load_jump", load_jump()},
         {"load_contact", contact_json()},
         {"fixture", scene::to_json(fixture_)},
@@ -510,7 +510,7 @@ class BendingScenario : public Scenario {
     for (const auto& [x, y] : xy)
       worst = std::max(worst, std::abs(y - (line->slope * x + line->intercept)));
     return {{"range_deg", {from, to}},
-            {"r_squared", line->r_squared},
+            {"r2", line->r_squared},
             {"max_deviation_fraction", worst / *at_end},
             {"slope_per_deg", line->slope},
             {"samples", line->points},
