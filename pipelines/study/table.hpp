@@ -19,8 +19,9 @@ struct ResultColumn {
   std::string name;
   std::string pointer;
 };
-/// Strength, critical angle, fracture energy, broken bonds by type, interface share, mode, slopes,
-/// interface gradients, steps and automata — the columns every study table carries.
+/// Strength, critical angle, fracture energy, broken bonds by type, interface share, breaks by
+/// cause, mode, slopes (by mandrel travel and by beam deflection), the load points' share of the
+/// plastic work, interface gradients, steps and automata — the columns every study table carries.
 const std::vector<ResultColumn>& result_columns();
 /// The metrics that get mean and spread over seeds (numeric result columns plus wall time).
 const std::vector<std::string>& statistic_metrics();

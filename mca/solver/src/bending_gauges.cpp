@@ -56,25 +56,37 @@ double BeamDeflectionGauge::deflection_m(const Model& m) const {
 }
 
 nlohmann::json PlasticWorkSplit::to_json() const {
-  const double total = near_cylinders_J_per_m + span_J_per_m;
-  return {{"near_cylinders_J_per_m", near_cylinders_J_per_m},
-          {"span_J_per_m", span_J_per_m},
-          {"near_cylinders_share",
-           total > 0 ? nlohmann::json(near_cylinders_J_per_m / total) : nlohmann::json(nullptr)}};
+  const double near = near_cylinders_J_per_m(), total = near + span_J_per_m;
+  return {
+      {"near_cylinders_J_per_m", near},
+      {"near_mandrel_J_per_m", near_mandrel_J_per_m},
+      {"near_supports_J_per_m", near_supports_J_per_m},
+      {"span_J_per_m", span_J_per_m},
+      {"mirror_of_near_mandrel_J_per_m", mirror_of_near_mandrel_J_per_m},
+      {"near_cylinders_share", total > 0 ? nlohmann::json(near / total) : nlohmann::json(nullptr)}};
 }
 
-PlasticWorkSplit plastic_work_split(const Model& m, double distance_m) {
+PlasticWorkSplit PlasticWorkGauge::measure(const Model& m) const {
   const auto& a = m.automata;
   PlasticWorkSplit s;
+  const auto within = [&](const RigidCylinder& c, double x, double y) {
+    const double reach = c.radius_m + distance_m_, dx = x - c.centre_x_m, dy = y - c.centre_y_m;
+    return dx * dx + dy * dy <= reach * reach;
+  };
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const double x = a.ref_x[i] + a.ux[i], y = a.ref_y[i] + a.uy[i];
-    bool near = false;
-    for (const auto& c : m.cylinders) {
-      const double reach = c.radius_m + distance_m;
-      const double dx = x - c.centre_x_m, dy = y - c.centre_y_m;
-      near = near || dx * dx + dy * dy <= reach * reach;
+    const double x = a.ref_x[i] + a.ux[i], y = a.ref_y[i] + a.uy[i], w = a.plastic_work[i];
+    bool mandrel = false, support = false;
+    for (std::size_t c = 0; c < m.cylinders.size(); ++c)
+      (c == mandrel_ ? mandrel : support) |= within(m.cylinders[c], x, y);
+    if (mandrel) {
+      s.near_mandrel_J_per_m += w;
+    } else if (support) {
+      s.near_supports_J_per_m += w;
+    } else {
+      s.span_J_per_m += w;
+      if (mandrel_ < m.cylinders.size() && within(m.cylinders[mandrel_], x, 2.0 * y_mid_m_ - y))
+        s.mirror_of_near_mandrel_J_per_m += w;
     }
-    (near ? s.near_cylinders_J_per_m : s.span_J_per_m) += a.plastic_work[i];
   }
   return s;
 }
@@ -110,6 +122,17 @@ long BreakTally::total() const {
 
 long BreakTally::by_type(int t) const {
   return bonds_[0][std::size_t(t)] + bonds_[1][std::size_t(t)];
+}
+
+double BreakTally::interface_share() const {
+  const long n = total();
+  return n ? double(bonds(BreakCause::DruckerPrager, int(mixture::PairType::Interface))) / double(n)
+           : 0.0;
+}
+
+double BreakTally::interface_share_all_causes() const {
+  const long n = total();
+  return n ? double(by_type(int(mixture::PairType::Interface))) / double(n) : 0.0;
 }
 
 nlohmann::json BreakTally::to_json() const {

@@ -127,6 +127,7 @@ class BendingScenario : public Scenario {
     model.cylinders.push_back(mandrel);
     mandrel_index_ = model.cylinders.size() - 1;
     beam_gauge_ = BeamDeflectionGauge(model, xc, fixture_.span_m);
+    plastic_gauge_ = PlasticWorkGauge(mandrel_index_, 0.5 * (ymin + ymax), load_point_distance_m_);
     settings.load_ramp_time_s = fixture_.ramp_time_s;
     if (quasi_static_start_) start_with_beam_velocity_field(model, xc, 0.5 * (ymin + ymax));
     if (fixture_.friction_coefficient > 0) {
@@ -142,10 +143,15 @@ class BendingScenario : public Scenario {
   }
 
   std::vector<std::string> columns() const override {
-    return {"deflection_um",          "bending_angle_deg",
-            "force_N_per_m",          "normalized_stress",
-            "mandrel_contacts",       "beam_deflection_um",
-            "beam_bending_angle_deg", "plastic_near_cylinders_J_per_m",
+    return {"deflection_um",
+            "bending_angle_deg",
+            "force_N_per_m",
+            "normalized_stress",
+            "mandrel_contacts",
+            "beam_deflection_um",
+            "beam_bending_angle_deg",
+            "plastic_near_mandrel_J_per_m",
+            "plastic_near_supports_J_per_m",
             "plastic_span_J_per_m"};
   }
 
@@ -157,7 +163,7 @@ class BendingScenario : public Scenario {
     alpha_ = fixture_.bending_angle_rad(f);
     const double w = beam_gauge_.deflection_m(s.model());
     const double alpha_beam = fixture_.bending_angle_rad(w);
-    const PlasticWorkSplit plastic = plastic_work_split(s.model(), load_point_distance_m_);
+    const PlasticWorkSplit plastic = plastic_gauge_.measure(s.model());
     tally_.update(s.model(), s.breaks());
     const double sn =
         fixture_.flexural_stress_Pa(force_, specimen_.height_m) / normalising_stress_Pa_;
@@ -209,7 +215,8 @@ class BendingScenario : public Scenario {
             double(m.contacts),
             w * 1e6,
             alpha_beam / kDeg,
-            plastic.near_cylinders_J_per_m,
+            plastic.near_mandrel_J_per_m,
+            plastic.near_supports_J_per_m,
             plastic.span_J_per_m};
   }
 
@@ -313,14 +320,10 @@ class BendingScenario : public Scenario {
     nlohmann::json by_type;
     for (int t = 0; t < mixture::kPairTypeCount; ++t)
       by_type[mixture::to_string(mixture::PairType(t))] = tally.by_type(t);
-    const auto interface_t = int(mixture::PairType::Interface);
     // Interfacial fracture is debonding: Drucker–Prager breaks of interface bonds. The interface
     // bonds a binder automaton loses when it reaches its ultimate strain are binder failure,
     // counted apart (load-points.md §6).
-    const double interface_share =
-        total ? double(tally.bonds(BreakCause::DruckerPrager, interface_t)) / double(total) : 0.0;
-    const double interface_share_all =
-        total ? double(tally.by_type(interface_t)) / double(total) : 0.0;
+    const double interface_share = tally.interface_share();
     long ultimate_bonds = 0;
     for (int t = 0; t < mixture::kPairTypeCount; ++t)
       ultimate_bonds += tally.bonds(BreakCause::UltimateStrain, t);
@@ -358,7 +361,7 @@ class BendingScenario : public Scenario {
         {"interface_share", interface_share},
         {"interface_share_rule",
          "Drucker-Prager breaks of interface bonds / all broken bonds (at failure)"},
-        {"interface_share_all_causes", interface_share_all},
+        {"interface_share_all_causes", tally.interface_share_all_causes()},
         {"ultimate_strain_failures",
          {{"automata", tally.failed_automata()},
           {"automata_at_interface", tally.failed_at_interface()},
@@ -385,7 +388,9 @@ class BendingScenario : public Scenario {
          {{"distance_um", load_point_distance_m_ * 1e6},
           {"rule",
            "sum of automata.plastic_work over the automata whose centre lies within distance_um "
-           "of a cylinder's surface (near_cylinders) and over the rest (span)"},
+           "of a cylinder's surface (near_mandrel, near_supports) and over the rest (span); "
+           "mirror_of_near_mandrel: the part of span in the mandrel region's mirror image through "
+           "the specimen's mid-height (what bending alone gives there)"},
           {"at_peak", at_peak_.is_object() ? at_peak_["plastic_work"] : nlohmann::json(nullptr)},
           {"at_failure", failed_ ? plastic_at_failure_.to_json() : nlohmann::json(nullptr)},
           {"final", plastic_now_.to_json()}}},
@@ -628,6 +633,7 @@ class BendingScenario : public Scenario {
   double pad_stiffness_Pa_per_m_ = 0, patch_half_width_m_ = 0, patch_stiffness_Pa_ = 0;
   double load_point_distance_m_ = 3e-6;
   BeamDeflectionGauge beam_gauge_;
+  PlasticWorkGauge plastic_gauge_;
   BreakTally tally_, tally_at_failure_;
   PlasticWorkSplit plastic_now_, plastic_at_failure_;
   nlohmann::json at_peak_ = nullptr;
@@ -661,7 +667,7 @@ void declare_bending_scenario_parameters(io::ParameterSchema& s) {
            "cos^2 weight; pad = a Winkler pad of bending.pad_stiffness_GPa_per_um on the faces "
            "of the surface automata; automaton_penalty = the previous rule (each overlapped "
            "automaton, a disc of radius d/2, pushed with its own face stiffness)");
-  s.real("bending.patch_half_width_um", 1.5, 0.0, 1e3, "um",
+  s.real("bending.patch_half_width_um", 3.0, 0.0, 1e3, "um",
          "Half-width w of the load patch (weight cos^2(pi s / 2w), full width at half weight w)",
          true);
   s.real("bending.patch_stiffness_GPa", 300.0, 0.0, 1e5, "GPa",

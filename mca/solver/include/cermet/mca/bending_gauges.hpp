@@ -35,14 +35,31 @@ class BeamDeflectionGauge {
   std::vector<std::uint32_t> mid_, left_, right_;
 };
 
-/// Plastic work per unit thickness (Σ automata.plastic_work) of the automata whose centre lies
-/// within `distance_m` of a cylinder's surface (|x − c| − R ≤ distance), and of the rest.
+/// Plastic work per unit thickness (Σ automata.plastic_work, load-points.md §5) of the automata
+/// whose centre lies within `distance` of a cylinder's surface (|x − c| − R ≤ distance, current
+/// positions), split into the mandrel's and the supports', and of the rest (the span). Beside it,
+/// the mandrel region's mirror image through the specimen's mid-height: in bending alone the
+/// top fibres under the mandrel yield as the bottom fibres do, so the excess of the mandrel
+/// region over its mirror is what the load point adds.
 struct PlasticWorkSplit {
-  double near_cylinders_J_per_m = 0;
-  double span_J_per_m = 0;
+  double near_mandrel_J_per_m = 0, near_supports_J_per_m = 0, span_J_per_m = 0;
+  double mirror_of_near_mandrel_J_per_m = 0;  ///< part of span_J_per_m
+  double near_cylinders_J_per_m() const { return near_mandrel_J_per_m + near_supports_J_per_m; }
   nlohmann::json to_json() const;
 };
-PlasticWorkSplit plastic_work_split(const Model& model, double distance_m);
+class PlasticWorkGauge {
+ public:
+  PlasticWorkGauge() = default;
+  /// `mandrel` indexes model.cylinders; y_mid is the specimen's mid-height (reference).
+  PlasticWorkGauge(std::size_t mandrel, double y_mid_m, double distance_m)
+      : mandrel_(mandrel), y_mid_m_(y_mid_m), distance_m_(distance_m) {}
+  PlasticWorkSplit measure(const Model& model) const;
+  double distance_m() const { return distance_m_; }
+
+ private:
+  std::size_t mandrel_ = 0;
+  double y_mid_m_ = 0, distance_m_ = 0;
+};
 
 /// Broken bonds by cause and pair type, and the automata that reached their ultimate strain,
 /// counted incrementally from the solver's break record (load-points.md §6).
@@ -59,6 +76,11 @@ class BreakTally {
   /// transition type (at a particle surface or in its graded zone).
   long failed_automata() const { return failed_; }
   long failed_at_interface() const { return failed_at_interface_; }
+  /// Drucker–Prager breaks of interface bonds over all broken bonds: interfacial fracture is
+  /// debonding (0 without breaks).
+  double interface_share() const;
+  /// Interface-type breaks of either cause over all broken bonds (the former interface share).
+  double interface_share_all_causes() const;
   nlohmann::json to_json() const;
 
  private:
