@@ -116,6 +116,58 @@ TEST(McaCli, TimeStepAboveTheStabilityLimitExitsWith3) {
   EXPECT_TRUE(empty_or_absent(out));
 }
 
+// A small homogeneous beam on the shipped bending scene's fixture (docs/theory/load-points.md).
+std::string small_bending(const std::string& extra) {
+  return "--scene " + (kScenes / "three_point_bending.ini").string() +
+         " --set mca.material=binder --set specimen.width_um=30 --set specimen.height_um=6"
+         " --set bending.span_um=26 --set mca.automaton_size_um=0.5 --set "
+         "bending.max_angle_deg=0.3 --set output.snapshots=0 " +
+         extra;
+}
+
+TEST(McaCli, BendingReportsTheBeamAndTheLoadPoints) {
+  const fs::path out = scratch("mca_bending_small");
+  const auto r = run(kBin, small_bending("--out " + out.string()), "bending_small");
+  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.back());
+  const std::string series = read_file(out / "series.csv");
+  const std::string header = series.substr(0, series.find('\n'));
+  for (const char* c :
+       {"deflection_um", "beam_deflection_um", "beam_bending_angle_deg",
+        "plastic_near_mandrel_J_per_m", "plastic_near_supports_J_per_m", "plastic_span_J_per_m"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+  const auto res = summary(out)["results"];
+  EXPECT_EQ(res["load_contact"]["law"], "patch");
+  // Beside the slope by mandrel travel, the beam's own (their physics: test_load_points.cpp).
+  const auto& k = res["initial_stiffness_N_per_m_per_um"];
+  EXPECT_GT(k["by_mandrel_travel"].get<double>(), 0.0);
+  EXPECT_GT(k["by_beam_deflection"].get<double>(), 0.0);
+  EXPECT_GT(res["initial_slope_by_beam_deflection_per_deg"].get<double>(), 0.0);
+  // No bond broke (0.3 deg of a binder beam): no critical angle, and a reason instead.
+  EXPECT_TRUE(res["critical_angle_deg"].is_null());
+  EXPECT_FALSE(res["critical_angle_note"].get<std::string>().empty());
+  for (const char* key : {"broken_bonds_by_cause", "ultimate_strain_failures", "plastic_work",
+                          "interface_share_all_causes", "kinetic_to_external_work_at_peak"})
+    EXPECT_TRUE(res.contains(key)) << key;
+  EXPECT_TRUE(res["load_linearity"].is_null());  // the run did not reach 1 deg
+}
+
+TEST(McaCli, LoadPatchKeysAreChecked) {
+  const fs::path out = scratch("mca_patch_width");
+  auto r = run(kBin, small_bending("--set bending.patch_half_width_um=0 --out " + out.string()),
+               "patch_width");
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.stderr_lines.size(), 1u);
+  EXPECT_NE(r.stderr_lines[0].find("bending.patch_half_width_um"), std::string::npos);
+  EXPECT_TRUE(empty_or_absent(out));
+  // The patch is frictionless: friction needs one of the other contact laws.
+  r = run(kBin, small_bending("--set bending.friction=0.2 --out " + out.string()),
+          "patch_friction");
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.stderr_lines.size(), 1u);
+  EXPECT_NE(r.stderr_lines[0].find("bending.friction"), std::string::npos) << r.stderr_lines[0];
+  EXPECT_TRUE(empty_or_absent(out));
+}
+
 TEST(McaCli, AFailedRunLeavesAnEarlierSummaryUntouchedOrAbsent) {
   // A complete run, then a failing run into the same folder: the folder must not end up with a
   // summary that describes a run that did not finish.
