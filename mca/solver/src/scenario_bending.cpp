@@ -8,7 +8,7 @@
 //   peak" (default 10 %; none without broken bonds);
 //   fracture energy = area under normalised stress vs α (degrees) from 0 to failure, failure being
 //   the load falling to bending.stop_load_fraction of its peak (or the angle limit).
-// The cylinders push the specimen through Winkler pads (docs/theory/load-points.md §2); beside
+// The cylinders push the specimen through load patches (docs/theory/load-points.md §2); beside
 // the mandrel travel the run reports the beam's own deflection, the plastic work near the load
 // points and in the span, breaks by cause, and the load curve's straightness (§3–§6).
 #include <algorithm>
@@ -97,7 +97,7 @@ class BendingScenario : public Scenario {
     };
     // Patches and pads touch the specimen's surface facing them (load-points.md §2, §4); a pad's
     // automaton carries a face of one column spacing d.
-    const auto padded = [&](RigidCylinder& c, bool top) {
+    const auto attach_law = [&](RigidCylinder& c, bool top) {
       c.law = law_;
       if (law_ == CylinderContactLaw::AutomatonPenalty) return;
       c.pad_stiffness_Pa_per_m = pad_stiffness_Pa_per_m_;
@@ -114,7 +114,7 @@ class BendingScenario : public Scenario {
       support.centre_x_m = xc + side * 0.5 * fixture_.span_m;
       support.centre_y_m = touching_height(support.centre_x_m, fixture_.support_radius_m, false);
       support.radius_m = fixture_.support_radius_m;
-      padded(support, false);
+      attach_law(support, false);
       model.cylinders.push_back(support);
     }
     RigidCylinder mandrel;
@@ -123,7 +123,7 @@ class BendingScenario : public Scenario {
     mandrel.centre_y_m = touching_height(xc, fixture_.mandrel_radius_m, true);
     mandrel.radius_m = fixture_.mandrel_radius_m;
     mandrel.velocity_y_m_per_s = -fixture_.velocity_m_per_s;
-    padded(mandrel, true);
+    attach_law(mandrel, true);
     model.cylinders.push_back(mandrel);
     mandrel_index_ = model.cylinders.size() - 1;
     beam_gauge_ = BeamDeflectionGauge(model, xc, fixture_.span_m);
@@ -186,7 +186,7 @@ class BendingScenario : public Scenario {
     if (smoothed_ > peak_) {
       peak_ = smoothed_;
       alpha_at_peak_ = smoothed_alpha;
-      // The sample at which the smoothed peak is reached (load-points.md §6).
+      // The sample at which the smoothed peak is reached (load-points.md §5).
       const EnergyLedger& e = s.energy();
       at_peak_ = {{"bending_angle_deg", alpha_ / kDeg},
                   {"beam_bending_angle_deg", alpha_beam / kDeg},
