@@ -2,7 +2,8 @@
 #   cermet_io:      scene parameters, errors and exit codes, staged outputs, progress, summaries,
 #                   and the raster canvas (text, legends, scale bar, PNG) every picture is drawn on;
 #   cermet_mixture: material records, mixing laws, transition profiles, pair strength, the J2
-#                   return map, and the phase map with its HDF5/PNG/image I/O.
+#                   return map, the phase map with its HDF5/PNG/image I/O, and the interface-
+#                   gradient operator both solvers and their comparison use.
 add_library(cermet_io
   src/io/canvas.cpp
   src/io/parameters.cpp
@@ -30,7 +31,9 @@ add_library(cermet_mixture
   src/mixture/phase_map_png.cpp
   src/mixture/phase_map_image.cpp
   src/mixture/nearest_particle.cpp
-  src/scene/specimen.cpp)
+  src/mixture/interface_gradient.cpp
+  src/scene/specimen.cpp
+  src/scene/interface_metric.cpp)
 target_include_directories(cermet_mixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cermet_mixture PUBLIC cermet_io PRIVATE cermet::hdf5 PNG::PNG cermet_warnings)
 set_target_properties(cermet_mixture PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,11 +5,10 @@
 add_library(cermet_compare STATIC
   ${CMAKE_CURRENT_LIST_DIR}/compare/table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/fields.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/compare/interface_gradient.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/curves.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/comparison.cpp)
 target_include_directories(cermet_compare PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-target_link_libraries(cermet_compare PUBLIC cermet_io PRIVATE cermet_warnings)
+target_link_libraries(cermet_compare PUBLIC cermet_mixture PRIVATE cermet_warnings)
 
 if(TARGET cermet_fe_light AND TARGET cermet-fe)
   add_library(cermet_pipeline STATIC

@@ -300,54 +300,24 @@ nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressFiel
                      {"origin_um", {grid.x0_m * 1e6, grid.y0_m * 1e6}},
                      {"sigma_int_MPa", statistics(sig)},
                      {"grad_sigma_int_MPa_per_um", statistics(grad)}};
+
+      // The interface-gradient operator on this grid (docs/theory/interface-gradient.md §3): the
+      // field resolves the larger of the sampling spacing and the cell size (the stress field is
+      // one polynomial per cell), and that is the derivative length.
+      const double resolution = std::max(spacing, problem.cell_size_m());
+      const auto gradient = mixture::interface_gradient(
+          problem.map(), stress_intensity_field(grid, samples, resolution),
+          scene::gradient_settings(s.interface_metric, resolution), s.metric_region);
+      const std::string csv = gradient.paths.empty() ? "" : prefix + "interface_gradients.csv";
+      if (files && !csv.empty()) mixture::write_gradient_paths_csv(dir / csv, gradient);
+      out["interface_gradient"] = mixture::to_json(gradient);
+      out["interface_gradient"]["output"] = csv;
     }
   }
 
-  // The interface gradient metric: the one-sided normal derivative of σ_int at every pixel edge
-  // between a particle and the binder (or a graded zone), evaluated just inside each side — the
-  // stress field is discontinuous there, so each side has its own derivative.
-  {
-    const auto w = problem.window();
-    const auto edges = interface_edges(problem.map(), w.ix0, w.iy0, w.nx, w.ny,
-                                       s.metric_region_m ? &*s.metric_region_m : nullptr);
-    const double offset = 1e-3 * std::min(problem.map().pixel_size_m, problem.cell_size_m());
-    std::vector<Point2> points;
-    points.reserve(2 * edges.size());
-    for (const auto& e : edges)
-      points.push_back({e.midpoint_m[0] + offset * e.normal[0], e.midpoint_m[1] + offset * e.normal[1]});
-    for (const auto& e : edges)
-      points.push_back({e.midpoint_m[0] - offset * e.normal[0], e.midpoint_m[1] - offset * e.normal[1]});
-    const auto samples = field.sample(on_root(points));
-    if (root) {
-      const std::vector<FieldSample> binder(samples.begin(), samples.begin() + edges.size());
-      const std::vector<FieldSample> particle(samples.begin() + edges.size(), samples.end());
-      std::vector<double> gb, gp, jump;
-      for (std::size_t k = 0; k < edges.size(); ++k) {
-        const auto& n = edges[k].normal;
-        if (binder[k].found)
-          gb.push_back(std::abs(binder[k].grad_sigma_int_Pa_per_m[0] * n[0] +
-                                binder[k].grad_sigma_int_Pa_per_m[1] * n[1]) * 1e-12);
-        if (particle[k].found)
-          gp.push_back(std::abs(particle[k].grad_sigma_int_Pa_per_m[0] * n[0] +
-                                particle[k].grad_sigma_int_Pa_per_m[1] * n[1]) * 1e-12);
-        if (binder[k].found && particle[k].found)
-          jump.push_back(std::abs(particle[k].sigma_int_Pa - binder[k].sigma_int_Pa) * 1e-6);
-      }
-      if (files && !edges.empty())
-        write_interface_csv(dir / (prefix + "interface_gradients.csv"), edges, binder, particle);
-      out["interface_gradient"] = {
-          {"definition",
-           "|d sigma_int / dn| at particle-binder pixel edges, one-sided (evaluated " +
-               std::to_string(offset * 1e6) + " um inside each side), MPa/um"},
-          {"edges", edges.size()},
-          {"binder_side_MPa_per_um", statistics(gb)},
-          {"particle_side_MPa_per_um", statistics(gp)},
-          {"sigma_int_jump_MPa", statistics(jump)},
-          {"output", edges.empty() ? "" : prefix + "interface_gradients.csv"}};
-    }
-  }
   // Every rank returns the same record.
-  return nlohmann::json::parse(Utilities::MPI::broadcast(problem.mpi_communicator(), out.dump(), 0));
+  return nlohmann::json::parse(
+      Utilities::MPI::broadcast(problem.mpi_communicator(), out.dump(), 0));
 }
 
 }  // namespace cermet::fe

@@ -2,8 +2,9 @@
 // Post-processing shared by both problems: the quadrature-point stresses as a discontinuous
 // field (FE_DGQArbitraryNodes on the Gauss points: it interpolates the stored stresses exactly
 // and keeps the jumps at material interfaces), σ_int and its gradient from it, sampling at
-// arbitrary points (Utilities::MPI::RemotePointEvaluation, MPI-aware), the interface gradient
-// metric, and the VTU + PVD and HDF5 + XDMF output (vertices not merged across cells:
+// arbitrary points (Utilities::MPI::RemotePointEvaluation, MPI-aware), the interface-gradient
+// operator on the grid samples (cermet/mixture/interface_gradient.hpp), and the VTU + PVD and
+// HDF5 + XDMF output (vertices not merged across cells:
 // DataOutFilterFlags(filter_duplicate_vertices = false), fe-notes).
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -49,8 +50,8 @@ class StressField {
 };
 
 /// Everything after a solve: probes, samples at the given points, the regular grid, the
-/// interface gradient metric (files written into `dir` when not empty). Collective; the result
-/// is the same JSON on every rank.
+/// interface-gradient operator on it (files written into `dir` when not empty). Collective; the
+/// result is the same JSON on every rank.
 nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressField& field,
                            const std::filesystem::path& dir, const std::string& prefix);
 

@@ -86,37 +86,21 @@ RegularGrid regular_grid(const std::array<double, 4>& d, double spacing) {
   return g;
 }
 
-std::vector<InterfaceEdge> interface_edges(const mixture::PhaseMap& map, int ix0, int iy0, int nx,
-                                           int ny, const std::array<double, 4>* region) {
-  using mixture::Phase;
-  const auto particle = [&](int i, int j) {
-    const auto p = map.phase_at(i, j);
-    return p == Phase::TiC || p == Phase::TiCSecondary;
-  };
-  const auto matrix = [&](int i, int j) {
-    const auto p = map.phase_at(i, j);
-    return p == Phase::Binder || p == Phase::Transition;
-  };
-  const double h = map.pixel_size_m;
-  std::vector<InterfaceEdge> edges;
-  const auto add = [&](double x, double y, double nxv, double nyv) {
-    if (region && (x < (*region)[0] || x > (*region)[2] || y < (*region)[1] || y > (*region)[3]))
-      return;
-    edges.push_back({{x, y}, {nxv, nyv}});
-  };
-  for (int j = iy0; j < iy0 + ny; ++j)
-    for (int i = ix0; i < ix0 + nx; ++i) {
-      // Vertical edge between (i, j) and (i+1, j); horizontal edge between (i, j) and (i, j+1).
-      if (i + 1 < ix0 + nx) {
-        if (particle(i, j) && matrix(i + 1, j)) add((i + 1) * h, (j + 0.5) * h, 1, 0);
-        if (matrix(i, j) && particle(i + 1, j)) add((i + 1) * h, (j + 0.5) * h, -1, 0);
-      }
-      if (j + 1 < iy0 + ny) {
-        if (particle(i, j) && matrix(i, j + 1)) add((i + 0.5) * h, (j + 1) * h, 0, 1);
-        if (matrix(i, j) && particle(i, j + 1)) add((i + 0.5) * h, (j + 1) * h, 0, -1);
-      }
-    }
-  return edges;
+mixture::GridField stress_intensity_field(const RegularGrid& g,
+                                          const std::vector<FieldSample>& samples,
+                                          double resolution_m) {
+  mixture::GridField f;
+  f.x0_m = g.x0_m;
+  f.y0_m = g.y0_m;
+  f.spacing_m = g.spacing_m;
+  f.nx = g.nx;
+  f.ny = g.ny;
+  f.resolution_m = resolution_m;
+  f.value.resize(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    f.value[k] =
+        samples[k].found ? samples[k].sigma_int_Pa : std::numeric_limits<double>::quiet_NaN();
+  return f;
 }
 
 nlohmann::json statistics(std::vector<double> v) {
@@ -245,28 +229,6 @@ void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
              std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
                          "origin + (i + 0.5, j + 0.5) * spacing"));
   write_attr(f, "source", std::string("cermet-fe"));
-}
-
-void write_interface_csv(const std::filesystem::path& file, const std::vector<InterfaceEdge>& edges,
-                         const std::vector<FieldSample>& binder,
-                         const std::vector<FieldSample>& particle) {
-  auto out = open_csv(file);
-  out << "x_um,y_um,normal_x,normal_y,dsigma_int_dn_binder_MPa_per_um,"
-         "dsigma_int_dn_particle_MPa_per_um,sigma_int_binder_MPa,sigma_int_particle_MPa\n";
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    const auto& e = edges[k];
-    const auto dn = [&](const FieldSample& s) {
-      return s.found ? (s.grad_sigma_int_Pa_per_m[0] * e.normal[0] +
-                        s.grad_sigma_int_Pa_per_m[1] * e.normal[1]) *
-                           1e-12
-                     : nan;
-    };
-    out << e.midpoint_m[0] * 1e6 << ',' << e.midpoint_m[1] * 1e6 << ',' << e.normal[0] << ','
-        << e.normal[1] << ',' << dn(binder[k]) << ',' << dn(particle[k]) << ','
-        << (binder[k].found ? binder[k].sigma_int_Pa * 1e-6 : nan) << ','
-        << (particle[k].found ? particle[k].sigma_int_Pa * 1e-6 : nan) << '\n';
-  }
 }
 
 nlohmann::json to_json(const FieldSample& s) {

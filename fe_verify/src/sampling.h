@@ -1,6 +1,6 @@
 #pragma once
 // deal.II-free pieces of the post-processing: sample records, point lists (CSV), the regular
-// grid, the particle–binder interface edges of the phase map, statistics and the CSV / HDF5
+// grid and its samples as the interface-gradient operator's field, statistics and the CSV / HDF5
 // writers. The comparison stage resamples both solvers onto one grid from these files.
 #include <array>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cermet/fe/material_point.hpp"
-#include "cermet/mixture/phase_map.hpp"
+#include "cermet/mixture/interface_gradient.hpp"
 
 namespace cermet::fe {
 
@@ -42,14 +42,11 @@ struct RegularGrid {
 };
 RegularGrid regular_grid(const std::array<double, 4>& domain_m, double spacing_m);
 
-/// A pixel edge between a particle pixel (TiC, secondary TiC) and a binder or transition pixel.
-struct InterfaceEdge {
-  Point2 midpoint_m{};
-  Point2 normal{};  ///< unit, from the particle into the binder
-};
-/// Edges inside `window` (pixels) and, if given, inside the region x0, y0, x1, y1 (m).
-std::vector<InterfaceEdge> interface_edges(const mixture::PhaseMap& map, int ix0, int iy0, int nx,
-                                           int ny, const std::array<double, 4>* region_m);
+/// σ_int of the grid samples (Pa; NaN where a point was not found) as the interface-gradient
+/// operator's field, with the given resolution (docs/theory/interface-gradient.md §3).
+mixture::GridField stress_intensity_field(const RegularGrid& grid,
+                                          const std::vector<FieldSample>& samples,
+                                          double resolution_m);
 
 /// count, mean, median, p10, p90, max (empty → count 0).
 nlohmann::json statistics(std::vector<double> values);
@@ -58,12 +55,6 @@ void write_samples_csv(const std::filesystem::path& file, const std::vector<Fiel
 /// The grid samples as HDF5: 2D datasets (ny, nx), row 0 at y0, with origin and spacing.
 void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& grid,
                      const std::vector<FieldSample>& samples);
-/// One row per interface edge: position, normal, one-sided normal derivatives and σ_int on
-/// both sides.
-void write_interface_csv(const std::filesystem::path& file, const std::vector<InterfaceEdge>& edges,
-                         const std::vector<FieldSample>& binder_side,
-                         const std::vector<FieldSample>& particle_side);
-
 nlohmann::json to_json(const FieldSample& s);
 
 }  // namespace cermet::fe

@@ -13,6 +13,7 @@ namespace cermet::fe {
 void declare_fe_parameters(io::ParameterSchema& s) {
   scene::declare_specimen_parameters(s);
   scene::declare_bending_parameters(s);
+  scene::declare_interface_metric_parameters(s);
   mixture::declare_material_law_parameters(s);
   s.boolean("effects.plasticity", true,
             "J2 plasticity of the binder and graded zones (false: every phase linear elastic)");
@@ -56,9 +57,6 @@ void declare_fe_parameters(io::ParameterSchema& s) {
          "Spacing of the regular sampling grid (0: the pixel centres)");
   s.real_list("fe.probe_points_um", "", -1e6, 1e6, "um",
               "x1, y1, x2, y2, ...: points whose stress and displacement go into summary.json");
-  s.optional();
-  s.real_list("fe.metric_region_um", "", -1e6, 1e6, "um",
-              "x0, y0, x1, y1: region of the interface gradient statistics (absent: everywhere)");
   s.optional();
   s.boolean("fe.output_fields", true, "Write VTU + PVD and HDF5 + XDMF fields");
   s.integer("fe.output_every", 0, 0, 100000,
@@ -140,8 +138,9 @@ Settings read_settings(const io::Parameters& p) {
     for (std::size_t i = 0; i < v.size(); i += 2)
       s.probe_points_m.push_back({v[i] * 1e-6, v[i + 1] * 1e-6});
   }
-  if (p.has("fe.metric_region_um"))
-    s.metric_region_m = fixed_list<4>(p, "fe.metric_region_um", 1e-6);
+  s.interface_metric = scene::read_interface_metric(p);
+  if (s.problem == Problem::Bending)
+    s.metric_region = scene::bending_metric_region(s.specimen, s.fixture, s.interface_metric);
   s.output_fields = p.boolean("fe.output_fields");
   s.output_every = static_cast<int>(p.integer("fe.output_every"));
   return s;

@@ -12,8 +12,10 @@
 
 #include "cermet/fe/material_point.hpp"
 #include "cermet/io/parameters.hpp"
+#include "cermet/mixture/interface_gradient.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cermet/mixture/phase_map.hpp"
+#include "cermet/scene/interface_metric.hpp"
 #include "cermet/scene/specimen.hpp"
 
 namespace cermet::fe {
@@ -63,7 +65,10 @@ struct Settings {
   std::optional<std::filesystem::path> sample_points;
   double grid_spacing_m = 0;  ///< 0: one sample per pixel centre
   std::vector<std::array<double, 2>> probe_points_m;
-  std::optional<std::array<double, 4>> metric_region_m;  ///< x0, y0, x1, y1
+  /// The interface-gradient operator's keys and region (docs/theory/interface-gradient.md):
+  /// bending, the central part away from the cylinders; RVE, the whole window.
+  scene::InterfaceMetricSettings interface_metric;
+  mixture::GradientRegion metric_region;
   bool output_fields = true;
   int output_every = 0;
 

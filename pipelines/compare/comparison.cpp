@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/mixture/phase_map_io.hpp"
 #include "compare/curves.hpp"
 #include "compare/table.hpp"
 
@@ -84,10 +85,47 @@ void write_fields_csv(const fs::path& file, const Grid& g, const std::vector<dou
   if (!out) throw io::InputError(io::input_message(file.string(), "output", "cannot write", ""));
 }
 
+/// Values of a field in MPa as Pa (NaN stays NaN).
+std::vector<double> pascal(const std::vector<double>& mpa) {
+  std::vector<double> v(mpa);
+  for (auto& x : v) x *= 1e6;
+  return v;
+}
+
+/// The FE's regular grid (grid.csv, x fastest, row 0 at the bottom) as the operator's field; the
+/// geometry and resolution from the FE summary.
+mixture::GridField fe_grid_field(const Table& grid, const PointField& values,
+                                 const nlohmann::json& fe_summary, const fs::path& fe_dir) {
+  const nlohmann::json g = at(fe_summary, "/results/bending/postprocess/grid");
+  const nlohmann::json res =
+      at(fe_summary, "/results/bending/postprocess/interface_gradient/field_resolution_um");
+  if (!g.is_object() || !res.is_number())
+    throw io::InputError(io::input_message((fe_dir / "summary.json").string(),
+                                           "results.bending.postprocess",
+                                           "no grid geometry or interface-gradient resolution",
+                                           "the summary of a cermet-fe bending run"));
+  mixture::GridField f;
+  f.nx = g.at("nx").get<int>();
+  f.ny = g.at("ny").get<int>();
+  f.spacing_m = g.at("spacing_um").get<double>() * 1e-6;
+  f.x0_m = g.at("origin_um")[0].get<double>() * 1e-6;
+  f.y0_m = g.at("origin_um")[1].get<double>() * 1e-6;
+  f.resolution_m = res.get<double>() * 1e-6;
+  if (grid.rows() != f.size())
+    throw io::InputError(io::input_message(grid.file().string(), "rows",
+                                           std::to_string(grid.rows()) + " rows for a " +
+                                               std::to_string(f.nx) + " x " + std::to_string(f.ny) +
+                                               " grid",
+                                           "one row per grid point"));
+  f.value = pascal(values.value);
+  return f;
+}
+
 }  // namespace
 
 nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
-                               const BendingComparisonSettings& s, const fs::path& out_dir) {
+                               const fs::path& phase_map, const BendingComparisonSettings& s,
+                               const fs::path& out_dir) {
   const Table mca = Table::read_csv(mca_dir / "stress_at_comparison_angle.csv");
   const Table fe_grid = Table::read_csv(fe_dir / "grid.csv");
   const Table fe_points = Table::read_csv(fe_dir / "samples.csv");
@@ -135,9 +173,25 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
                            {"pearson", d.pearson}});
   }
 
-  // Interface gradients: the common operator on both fields at the automaton centres.
-  const auto pairs =
-      interface_pairs(mca_field, mca.column("tic_fraction"), s.automaton_size_m, s.gradient_region);
+  // Interface gradients: the one operator on both fields, over the same paths of the same map,
+  // with the same derivative length — the coarser of the two resolutions
+  // (docs/theory/interface-gradient.md §3). The MCA values at the automaton centres go onto the
+  // map's pixel grid by linear interpolation on the lattice triangles; the FE's grid is read as
+  // it is. The FE sampled at the automaton centres, treated as the MCA's field is, tells how much
+  // of a difference is the sampling (diagnostic).
+  const mixture::PhaseMap map = mixture::read_phase_map_hdf5(phase_map);
+  const double d = s.automaton_size_m;
+  const mixture::GridField pixels = mixture::pixel_centre_grid(map, s.gradient_region);
+  const auto lattice_field = [&](const PointField& f) {
+    return mixture::grid_field_from_points(f.x_m, f.y_m, pascal(f.value),
+                                           mixture::hexagonal_neighbour_distance(d), d, pixels);
+  };
+  const mixture::GridField fe_gradient_field = fe_grid_field(fe_grid, fe_field, fe_summary, fe_dir);
+  const double h = std::max(d, fe_gradient_field.resolution_m);
+  const auto gradient = [&](const mixture::GridField& f) {
+    return mixture::to_json(mixture::interface_gradient(
+        map, f, scene::gradient_settings(s.gradient_metric, h), s.gradient_region));
+  };
   nlohmann::json j;
   j["angles_deg"] = {{"mca", at(mca_summary, "/results/comparison_state/bending_angle_deg")},
                      {"fe", at(fe_summary, "/results/bending/final/bending_angle_deg")}};
@@ -161,17 +215,15 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
   j["sigma_int_fe_at_automata"] = to_json(same_points, "mca", "fe", region);
   j["sensitivity"] = sensitivity;
   j["interface_gradient"] = {
-      {"common_operator",
-       {{"definition",
-         "|sigma_int(j) - sigma_int(i)| / |x_j - x_i| for neighbouring automata (reference "
-         "distance <= 1.1 d) across particle surfaces (c = 1 | c < 1) in the central region; the "
-         "FE field is sampled at the same automaton centres; MPa/um"},
-        {"pairs", pairs.size()},
-        {"region",
-         {{"x_um", {s.gradient_region.x_min_m * 1e6, s.gradient_region.x_max_m * 1e6}},
-          {"clearance_um", s.gradient_region.clearance_m * 1e6}}},
-        {"mca", pair_gradient_statistics(mca_field, mca_field.value, pairs)},
-        {"fe", pair_gradient_statistics(mca_field, fe_at_automata.value, pairs)}}},
+      {"rule",
+       "the one operator on both fields: same map, same paths, derivative length h = the coarser "
+       "resolution (MCA: automaton size; FE: the larger of its grid spacing and cell size); "
+       "docs/theory/interface-gradient.md"},
+      {"length_scale_um", h * 1e6},
+      {"phase_map", phase_map.string()},
+      {"mca", gradient(lattice_field(mca_field))},
+      {"fe", gradient(fe_gradient_field)},
+      {"fe_at_automata", gradient(lattice_field(fe_at_automata))},
       {"mca_native", at(mca_summary, "/results/comparison_state/interface_gradient")},
       {"fe_native", at(fe_summary, "/results/bending/postprocess/interface_gradient")}};
   j["files"] = {{"fields", "fields.csv"}};
@@ -179,20 +231,31 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
 }
 
 nlohmann::json interface_gradient_ratios(const nlohmann::json& narrow, const nlohmann::json& wide) {
-  // Medians: a few automata at particle corners and under the load carry gradients ten times
-  // the typical one; the median is what the maps of Fig. 8 show.
+  // Medians of the per-path maxima: a few paths at particle corners and necks carry gradients
+  // several times the typical one; the median is what the maps of Fig. 8 show.
   const auto r = [&](const std::string& pointer) {
     const double v = ratio(at(narrow, pointer), at(wide, pointer));
     return nlohmann::json{{"narrow", at(narrow, pointer)},
                           {"wide", at(wide, pointer)},
                           {"ratio_narrow_to_wide", number(v)}};
   };
-  return {
-      {"mca_native_across", r("/interface_gradient/mca_native/across_MPa_per_um/median")},
-      {"fe_native_binder_side", r("/interface_gradient/fe_native/binder_side_MPa_per_um/median")},
-      {"common_operator_mca", r("/interface_gradient/common_operator/mca/median")},
-      {"common_operator_fe", r("/interface_gradient/common_operator/fe/median")},
-      {"statistic", "median over the interface pairs/edges of the central region"}};
+  const auto max_median = [&](const std::string& field) {
+    return r("/interface_gradient/" + field + "/path_max_MPa_per_um/median");
+  };
+  const auto mean_mean = [&](const std::string& field) {
+    return r("/interface_gradient/" + field + "/path_mean_MPa_per_um/mean");
+  };
+  return {{"mca", max_median("mca")},
+          {"fe", max_median("fe")},
+          {"fe_at_automata", max_median("fe_at_automata")},
+          {"mca_native", max_median("mca_native")},
+          {"fe_native", max_median("fe_native")},
+          {"mca_path_mean", mean_mean("mca")},
+          {"fe_path_mean", mean_mean("fe")},
+          {"statistic",
+           "median over the paths of each path's largest |d sigma_int / dn| (path_mean: mean over "
+           "the paths of each path's mean); mca/fe/fe_at_automata at the common derivative length, "
+           "*_native at each solver's own resolution"}};
 }
 
 nlohmann::json compare_rve(const fs::path& mca_dir, const fs::path& fe_dir,

@@ -2,8 +2,8 @@
 // The MCA–FE comparison of issue 6, from the files the two solvers write (design.md: the stages
 // talk through files; this library reads neither solver's code):
 //  * bending at the pre-fracture comparison angle: σ_int maps smoothed onto one grid, relative L2
-//    difference, Pearson correlation, largest differences and where; interface gradients by each
-//    solver's own metric and by one common operator;
+//    difference, Pearson correlation, largest differences and where; the interface-gradient
+//    operator (cermet/mixture/interface_gradient.hpp) on both fields with one derivative length;
 //  * RVE: effective Young's modulus and hardening slope, MCA uniaxial run on the window against
 //    the FE periodic homogenisation;
 //  * multiscale: the initial bending stiffness of the heterogeneous MCA specimen against an FE
@@ -15,8 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cermet/mixture/interface_gradient.hpp"
+#include "cermet/scene/interface_metric.hpp"
 #include "compare/fields.hpp"
-#include "compare/interface_gradient.hpp"
 
 namespace cermet::compare {
 
@@ -27,22 +28,25 @@ struct BendingComparisonSettings {
   double smoothing_length_m = 2e-6;           ///< Gaussian standard deviation ℓ
   std::vector<double> sensitivity_lengths_m;  ///< further ℓ reported (not checked)
   double grid_spacing_m = 0.5e-6;
-  double clearance_m = 24e-6;      ///< compared points lie at least this far from every cylinder
-  GradientRegion gradient_region;  ///< the central part of the interface metrics
+  double clearance_m = 24e-6;  ///< compared points lie at least this far from every cylinder
+  scene::InterfaceMetricSettings gradient_metric;  ///< the solvers' own interface-metric keys
+  mixture::GradientRegion gradient_region;         ///< and the region they build from them
   std::size_t extremes = 5;
 };
 
 /// Compares the MCA state at the comparison angle (mca_dir/stress_at_comparison_angle.csv)
 /// with the FE bending run (fe_dir/grid.csv on its grid, fe_dir/samples.csv at the automaton
-/// centres, in the order of the MCA file). Writes out_dir/fields.csv (grid, both smoothed fields,
-/// their difference, the mask) for the report's maps. Throws io::InputError on missing files.
+/// centres, in the order of the MCA file) on the phase map both ran (`phase_map`, HDF5). Writes
+/// out_dir/fields.csv (grid, both smoothed fields, their difference, the mask) for the report's
+/// maps. Throws io::InputError on missing files.
 nlohmann::json compare_bending(const std::filesystem::path& mca_dir,
                                const std::filesystem::path& fe_dir,
+                               const std::filesystem::path& phase_map,
                                const BendingComparisonSettings& settings,
                                const std::filesystem::path& out_dir);
 
-/// The narrow/wide ratios of the interface gradient medians: each solver's own metric and the
-/// common operator on both fields (from two compare_bending results).
+/// The narrow/wide ratios of the interface-gradient operator's median of path maxima (and mean
+/// of path means) on each field (from two compare_bending results).
 nlohmann::json interface_gradient_ratios(const nlohmann::json& narrow, const nlohmann::json& wide);
 
 struct RveComparisonSettings {

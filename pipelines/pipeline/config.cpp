@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "cermet/scene/interface_metric.hpp"
 #include "cermet/scene/specimen.hpp"
 
 namespace cermet::pipeline {
@@ -165,14 +166,9 @@ Config read_config(const io::Parameters& p) {
     b.sensitivity_lengths_m.push_back(l * b.automaton_size_m);
   b.grid_spacing_m = p.real("compare.grid_spacing_um") * 1e-6;
   b.clearance_m = p.real("compare.load_point_clearance_h") * specimen.height_m;
-  // The interface metrics' central region: the MCA's own (bending.metric_half_width_um, discs of
-  // cylinder radius + bending.metric_clearance_um), so that the common operator sees the pairs
-  // the MCA's metric sees.
-  const double half = p.real("bending.metric_half_width_um") * 1e-6;
-  b.gradient_region.x_min_m = xc - half;
-  b.gradient_region.x_max_m = xc + half;
-  b.gradient_region.excluded = b.cylinders;
-  b.gradient_region.clearance_m = p.real("bending.metric_clearance_um") * 1e-6;
+  // The interface-gradient operator's keys and region, as both solvers read them.
+  b.gradient_metric = scene::read_interface_metric(p);
+  b.gradient_region = scene::bending_metric_region(specimen, fixture, b.gradient_metric);
 
   c.tolerances.max_relative_l2 = p.real("compare.max_relative_l2");
   c.tolerances.min_correlation = p.real("compare.min_correlation");

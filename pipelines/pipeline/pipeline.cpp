@@ -274,10 +274,6 @@ StagePlan Driver::plan_fe() {
   StagePlan p;
   const fs::path maps = stage_dir("structure"), mca_dir = stage_dir("mca"),
                  inputs = stage_dir("fe") / "inputs";
-  const double xc = 0.5 * specimen_.width_m,
-               half = params_.real("bending.metric_half_width_um") * 1e-6;
-  const std::string metric_region = num((xc - half) * 1e6) + ", 0, " + num((xc + half) * 1e6) +
-                                    ", " + num(specimen_.height_m * 1e6);
   for (const auto& k : config_.interfaces) {
     const fs::path points = inputs / (k + "_points.csv");
     const fs::path mca_state = mca_dir / ("bending_" + k) / "stress_at_comparison_angle.csv";
@@ -286,7 +282,6 @@ StagePlan Driver::plan_fe() {
                       {{"fe.problem", "bending"},
                        {"fe.phase_map", (maps / k / "phase_map.h5").string()},
                        {"fe.sample_points", points.string()},
-                       {"fe.metric_region_um", metric_region},
                        {"fe.compare_phase_map", std::nullopt},
                        {"rve.window_um", std::nullopt}},
                       {},
@@ -298,7 +293,6 @@ StagePlan Driver::plan_fe() {
                        {"fe.phase_map", (maps / (k + "_rve") / "phase_map.h5").string()},
                        {"fe.compare_phase_map", std::nullopt},
                        {"fe.sample_points", std::nullopt},
-                       {"fe.metric_region_um", std::nullopt},
                        {"rve.window_um", std::nullopt},
                        {"rve.elastic_stiffness", "true"}},
                       {},
@@ -317,7 +311,6 @@ StagePlan Driver::plan_fe() {
           {"fe.phase_map", std::nullopt},
           {"fe.compare_phase_map", std::nullopt},
           {"fe.sample_points", std::nullopt},
-          {"fe.metric_region_um", std::nullopt},
           {"rve.window_um", std::nullopt},
           {"fe.homogeneous_phase", "binder"},
           {"fe.homogeneous_pixel_um", num(beam.pixel_m * 1e6)},
@@ -353,6 +346,7 @@ StagePlan Driver::plan_compare() {
     json bending = json::object();
     for (const auto& k : config_.interfaces) {
       bending[k] = compare::compare_bending(mca / ("bending_" + k), fe / ("bending_" + k),
+                                            stage_dir("structure") / k / "phase_map.h5",
                                             config_.bending, out.staging_dir() / k);
       bending[k]["files"]["fields"] = k + "/fields.csv";
       const auto& s = bending[k]["sigma_int"];
@@ -380,12 +374,11 @@ StagePlan Driver::plan_compare() {
             "interface gradient narrow / wide, " + what, v.is_number() ? v.get<double>() : NAN,
             ">=", tol.min_gradient_ratio,
             "paper Fig. 8: a wide graded zone lowers the stress gradient at the interface 2-3x; "
-            "issue 6 asks >= 1.5x in MCA and FE alike"));
+            "issue 6 asks >= 1.5x in MCA and FE alike (the one operator, the same derivative "
+            "length and paths for both fields)"));
       };
-      ratio_check("mca_native_across", "MCA metric (across the surface)");
-      ratio_check("fe_native_binder_side", "FE metric (binder-side normal derivative)");
-      ratio_check("common_operator_mca", "common operator on the MCA field");
-      ratio_check("common_operator_fe", "common operator on the FE field");
+      ratio_check("mca", "MCA field (median of path maxima)");
+      ratio_check("fe", "FE field (median of path maxima)");
     }
     if (config_.rve) {
       json rve = json::object();

@@ -243,22 +243,34 @@ def bending_tables(comparison):
 def gradient_table(comparison):
     r = comparison.get("interface_gradient_ratio")
     bending = comparison.get("bending", {})
-    rows = []
+    any_g = next(iter(bending.values()), {}).get("interface_gradient", {})
+    h = any_g.get("length_scale_um")
+    mca = any_g.get("mca", {})
+    path = mca.get("path_um", [None, None])
+    intro = (f"<p>One operator (docs/theory/interface-gradient.md): straight paths along the outward normal of every "
+             f"particle's c = 1 surface, from s = {fmt(path[0])} to {fmt(path[1])} μm (through a graded zone of up to "
+             f"{fmt(mca.get('zone_width_um'))} μm into pure binder), the central difference of σ_int over "
+             f"h = {fmt(h)} μm along them; per path its largest |∂σ_int/∂n|. The same map, paths and h for both fields; "
+             f"the native rows use each solver's own resolution.</p>")
     labels = {
-        "mca_native_across": "MCA metric: |Δσ_int| across the surface between linked automata",
-        "fe_native_binder_side": "FE metric: |∂σ_int/∂n| on the binder side of particle pixel edges",
-        "common_operator_mca": "common operator on the MCA field (automaton pairs)",
-        "common_operator_fe": "common operator on the FE field at the same automaton centres",
+        "mca": "MCA field (checked)",
+        "fe": "FE field on its grid (checked)",
+        "fe_at_automata": "FE field sampled at the automaton centres (diagnostic)",
+        "mca_native": "MCA run's own record, h = automaton size",
+        "fe_native": "FE run's own record, h = its resolution",
+        "mca_path_mean": "MCA field, mean of the paths' mean |∂σ_int/∂n|",
+        "fe_path_mean": "FE field, mean of the paths' mean |∂σ_int/∂n|",
     }
+    rows = []
     if r:
         for key, label in labels.items():
             v = r.get(key, {})
             rows.append([esc(label), fmt(v.get("narrow")), fmt(v.get("wide")), fmt(v.get("ratio_narrow_to_wide"))])
-        return table(["interface gradient, median (MPa/μm)", "narrow", "wide", "narrow / wide"], rows)
+        return intro + table(["interface gradient (MPa/μm): median of path maxima unless named", "narrow", "wide", "narrow / wide"], rows)
     for kind, b in bending.items():
         g = b.get("interface_gradient", {})
-        rows.append([esc(kind), fmt(get(g, "mca_native", "across_MPa_per_um", "median")), fmt(get(g, "fe_native", "binder_side_MPa_per_um", "median")), fmt(get(g, "common_operator", "mca", "median")), fmt(get(g, "common_operator", "fe", "median"))])
-    return table(["interfaces", "MCA metric", "FE metric", "common op. MCA", "common op. FE"], rows)
+        rows.append([esc(kind)] + [fmt(get(g, key, "path_max_MPa_per_um", "median")) for key in ("mca", "fe", "fe_at_automata")] + [fmt(get(g, "mca", "paths"))])
+    return intro + table(["interfaces", "MCA field", "FE field", "FE at automata", "paths"], rows)
 
 
 def rve_table(comparison):

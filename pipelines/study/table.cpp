@@ -40,12 +40,14 @@ const std::vector<ResultColumn>& result_columns() {
       {"fracture_mode", "/results/fracture_mode"},
       {"initial_slope_per_deg", "/results/initial_slope_per_deg"},
       {"hardening_slope_per_deg", "/results/hardening_slope_per_deg"},
-      // Paper Fig. 8: the one-sided normal derivative of sigma_int on the binder side of the
-      // particle surfaces at the comparison angle (3.5 deg), and the jump through the surface.
-      {"gradient_binder_side_median_MPa_per_um",
-       "/results/comparison_state/interface_gradient/binder_side_MPa_per_um/median"},
-      {"gradient_across_median_MPa_per_um",
-       "/results/comparison_state/interface_gradient/across_MPa_per_um/median"},
+      // Paper Fig. 8: the interface-gradient operator at the comparison angle (3.5 deg) — median
+      // over the paths of each path's largest |d sigma_int / dn|, mean of the paths' means, and
+      // how many paths (docs/theory/interface-gradient.md).
+      {"gradient_path_max_median_MPa_per_um",
+       "/results/comparison_state/interface_gradient/path_max_MPa_per_um/median"},
+      {"gradient_path_mean_mean_MPa_per_um",
+       "/results/comparison_state/interface_gradient/path_mean_MPa_per_um/mean"},
+      {"gradient_paths", "/results/comparison_state/interface_gradient/paths"},
       {"automata", "/model/automata"},
       {"steps", "/steps"},
       {"stop_reason", "/stop_reason"},
@@ -61,8 +63,8 @@ const std::vector<std::string>& statistic_metrics() {
                                                    "broken_total",
                                                    "initial_slope_per_deg",
                                                    "hardening_slope_per_deg",
-                                                   "gradient_binder_side_median_MPa_per_um",
-                                                   "gradient_across_median_MPa_per_um",
+                                                   "gradient_path_max_median_MPa_per_um",
+                                                   "gradient_path_mean_mean_MPa_per_um",
                                                    "final_angle_deg",
                                                    "specimen_failed",
                                                    "wall_time_s"};
@@ -325,8 +327,8 @@ json kind_checks(const std::string& key, const json& stats) {
   out.push_back(check("fracture energy wide/narrow", num(e), "above 1", e > 1.0, "higher"));
   const double h = ratio("hardening_slope_per_deg");
   out.push_back(check("hardening slope wide/narrow", num(h), "above 1", h > 1.0, "1.3-1.4"));
-  const double g = 1.0 / ratio("gradient_binder_side_median_MPa_per_um");
-  out.push_back(check("interface stress-intensity gradient narrow/wide (binder side, median)",
+  const double g = 1.0 / ratio("gradient_path_max_median_MPa_per_um");
+  out.push_back(check("interface stress-intensity gradient narrow/wide (median of path maxima)",
                       num(g), "at least 1.5", g >= 1.5, "2-3"));
   const double s = ratio("strength_normalized"), a = ratio("critical_angle_deg");
   out.push_back(check("strength wide/narrow", num(s), "above 1", s > 1.0, "higher"));

@@ -22,8 +22,8 @@ set_tests_properties(cross_pipeline_elastic PROPERTIES FIXTURES_SETUP cross_outp
 set(_checks
   "bending_l2_narrow|sigma_int relative L2, MCA vs FE, narrow"
   "bending_correlation_narrow|sigma_int Pearson correlation, MCA vs FE, narrow"
-  "gradient_ratio_mca|interface gradient narrow / wide, MCA metric"
-  "gradient_ratio_fe|interface gradient narrow / wide, FE metric"
+  "gradient_ratio_mca|interface gradient narrow / wide, MCA field"
+  "gradient_ratio_fe|interface gradient narrow / wide, FE field"
   "rve_modulus|RVE effective Young's modulus"
   "multiscale_stiffness|multiscale bending stiffness")
 foreach(entry ${_checks})

@@ -41,7 +41,9 @@ for out in sys.argv[1:]:
         check(os.path.exists(os.path.join(out, "load_curve.csv")), "load_curve.csv")
         check(os.path.exists(os.path.join(out, "samples.csv")), "samples.csv")
         check(results["bending"]["postprocess"]["sample_points"]["found"] > 0, "samples found")
-        check(results["bending"]["postprocess"]["interface_gradient"]["edges"] > 0, "interface edges")
+        g = results["bending"]["postprocess"]["interface_gradient"]
+        check(g["paths"] > 0, "interface-gradient paths")
+        check(os.path.exists(os.path.join(out, g["output"])), "interface_gradients.csv")
     else:
         check("hardening_slope_ratio_compare_to_main" in results["rve"], "narrow vs wide ratio")
     print(out, "complete")

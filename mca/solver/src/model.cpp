@@ -246,6 +246,7 @@ Model build_model(const mixture::PhaseMap& map, const mixture::MaterialLaw& law,
     a.slots[fill[p.i[k]]++] = std::uint32_t(k);
     a.slots[fill[p.j[k]]++] = std::uint32_t(k) | kSlotIsJ;
   }
+  model.phase_map = map;
   return model;
 }
 

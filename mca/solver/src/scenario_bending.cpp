@@ -38,10 +38,9 @@ class BendingScenario : public Scenario {
         snapshot_angles_deg_(p.real_list("bending.snapshot_angles_deg")) {
     quasi_static_start_ = p.text("bending.start") == "quasi_static";
     smoothing_rad_ = p.real("bending.smoothing_deg") * kDeg;
-    metric_half_width_m_ = p.real("bending.metric_half_width_um") * 1e-6;
+    metric_ = scene::read_interface_metric(p);
     interface_kind_ = p.text("interface.kind");
     strength_ratio_ = p.real("interface.strength_ratio");
-    load_point_clearance_m_ = p.real("bending.metric_clearance_um") * 1e-6;
     normalising_stress_Pa_ = mixture::read_material_law(p).binder.tensile_strength_Pa();
     snapshot_angles_deg_.push_back(fixture_.comparison_angle_deg);
     std::sort(snapshot_angles_deg_.begin(), snapshot_angles_deg_.end());
@@ -215,8 +214,8 @@ class BendingScenario : public Scenario {
       }
       const double rim = m.geometry().size_m / std::sqrt(3.0);  // hexagon's vertex radius
       opt.window_m =
-          std::array<double, 4>{mandrel.centre_x_m - metric_half_width_m_,
-                                mandrel.centre_x_m + metric_half_width_m_, ymin - rim, ymax + rim};
+          std::array<double, 4>{mandrel.centre_x_m - metric_.half_width_m,
+                                mandrel.centre_x_m + metric_.half_width_m, ymin - rim, ymax + rim};
       write_stress_intensity_png(m, out.file("stress_intensity_" + label + ".png"), opt);
     }
   }
@@ -314,35 +313,26 @@ class BendingScenario : public Scenario {
     return {s0, hardening ? nlohmann::json(hardening->first) : nlohmann::json(nullptr)};
   }
 
-  /// The state at the comparison angle (paper Fig. 8, α = 3.5°): interface gradient metrics in
-  /// the central part of the specimen, away from the load points, and every automaton's stress
-  /// for the MCA–FE comparison.
+  /// The state at the comparison angle (paper Fig. 8, α = 3.5°): the interface-gradient operator
+  /// in the central part of the specimen, away from the load points
+  /// (docs/theory/interface-gradient.md), and every automaton's stress for the MCA–FE comparison.
   void capture_comparison(const Solver& s) {
     comparison_captured_ = true;
     const Model& m = s.model();
-    InterfaceGradientRegion region;
-    const auto& mandrel = m.cylinders[mandrel_index_];
-    region.x_min_m = mandrel.centre_x_m - metric_half_width_m_;
-    region.x_max_m = mandrel.centre_x_m + metric_half_width_m_;
-    for (const auto& c : m.cylinders)
-      region.excluded.push_back({c.centre_x_m, c.centre_y_m, c.radius_m + load_point_clearance_m_});
+    const mixture::GradientRegion region =
+        scene::bending_metric_region(specimen_, fixture_, metric_);
     comparison_ = {{"bending_angle_deg", alpha_ / kDeg},
                    {"time_us", s.time_s() * 1e6},
-                   {"region",
-                    {{"x_um", {region.x_min_m * 1e6, region.x_max_m * 1e6}},
-                     {"excluded", "discs of cylinder radius + " +
-                                      std::to_string(load_point_clearance_m_ * 1e6) +
-                                      " um around the supports and the mandrel"}}},
-                   {"interface_gradient", interface_gradient_metrics(m, region)},
+                   {"interface_gradient", interface_gradient_metrics(m, metric_, region)},
                    {"output", "stress_at_comparison_angle.csv"}};
     const auto& a = m.automata;
-    const auto sigma = automaton_stress_intensity_MPa(m);
+    const auto sigma = automaton_stress_intensity_Pa(m);
     comparison_rows_.clear();
     char buf[256];
     for (std::size_t i = 0; i < a.size(); ++i) {
       std::snprintf(buf, sizeof buf, "%.5f,%.5f,%.5f,%.5f,%.6g,%.6g,%.6g,%.6g,%d,%.4f,%d\n",
                     a.ref_x[i] * 1e6, a.ref_y[i] * 1e6, (a.ref_x[i] + a.ux[i]) * 1e6,
-                    (a.ref_y[i] + a.uy[i]) * 1e6, sigma[i], a.sxx[i] * 1e-6, a.syy[i] * 1e-6,
+                    (a.ref_y[i] + a.uy[i]) * 1e6, sigma[i] * 1e-6, a.sxx[i] * 1e-6, a.syy[i] * 1e-6,
                     a.sxy[i] * 1e-6, int(a.phase[i]), double(a.tic_fraction[i]), a.particle[i]);
       comparison_rows_ += buf;
     }
@@ -382,7 +372,7 @@ class BendingScenario : public Scenario {
   double strength_ratio_ = 1.0;
   nlohmann::json comparison_ = nullptr;
   std::string comparison_rows_;
-  double metric_half_width_m_ = 30e-6, load_point_clearance_m_ = 3e-6;
+  scene::InterfaceMetricSettings metric_;
   scene::Specimen specimen_;
   scene::BendingFixture fixture_;
   double critical_drop_, stop_fraction_, max_angle_rad_;
@@ -415,11 +405,7 @@ void declare_bending_scenario_parameters(io::ParameterSchema& s) {
       "Initial motion: the quasi-static beam velocity field at V (no start-up ringing), or rest");
   s.real("bending.smoothing_deg", 0.25, 0.0, 10.0, "deg",
          "Window of the load average the strength, critical-angle and failure rules act on");
-  s.real("bending.metric_half_width_um", 30.0, 0.0, 1e5, "um",
-         "Interface-gradient metric region: |x - x_mandrel| below this (central part, Fig. 8)",
-         true);
-  s.real("bending.metric_clearance_um", 3.0, 0.0, 1e5, "um",
-         "Leave out automata within cylinder radius + this of the supports and the mandrel");
+  scene::declare_interface_metric_parameters(s);
   s.real("bending.max_angle_deg", 20.0, 0.0, 90.0, "deg", "Stop at this bending angle", true);
   s.real_list("bending.snapshot_angles_deg", "1, 2, 3.5, 5, 7, 9", 0.0, 90.0, "deg",
               "Bending angles of the crack-pattern snapshots (Fig. 7)");

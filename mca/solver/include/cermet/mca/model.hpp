@@ -20,6 +20,9 @@ struct Model {
   scene::PlaneModel plane = scene::PlaneModel::PlaneStress;
   std::vector<KernelMaterial> materials;
   std::vector<mixture::Material> source_materials;  ///< same indices, for reports
+  /// The map the automata took their materials from (reference configuration): the interface
+  /// metrics walk its particle surfaces.
+  mixture::PhaseMap phase_map;
   AutomatonArrays automata;
   PairArrays pairs;
   ContactArrays contacts;
