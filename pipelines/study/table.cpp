@@ -48,6 +48,9 @@ const std::vector<ResultColumn>& result_columns() {
       {"gradient_path_mean_mean_MPa_per_um",
        "/results/comparison_state/interface_gradient/path_mean_MPa_per_um/mean"},
       {"gradient_paths", "/results/comparison_state/interface_gradient/paths"},
+      // Nonzero: the specimen had cracked before the comparison angle (fracture on), and the
+      // gradients above are those of a cracked state, not Fig. 8's pre-fracture one.
+      {"gradient_broken_bonds", "/results/comparison_state/broken_bonds"},
       {"automata", "/model/automata"},
       {"steps", "/steps"},
       {"stop_reason", "/stop_reason"},

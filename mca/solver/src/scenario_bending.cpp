@@ -321,8 +321,12 @@ class BendingScenario : public Scenario {
     const Model& m = s.model();
     const mixture::GradientRegion region =
         scene::bending_metric_region(specimen_, fixture_, metric_);
+    // Broken bonds at the capture: the gradients mean the pre-fracture state only when none are
+    // (a run with fracture on may have cracked before 3.5°; the study tables carry this count).
+    const auto broken = s.broken_by_type();
     comparison_ = {{"bending_angle_deg", alpha_ / kDeg},
                    {"time_us", s.time_s() * 1e6},
+                   {"broken_bonds", broken[0] + broken[1] + broken[2] + broken[3]},
                    {"interface_gradient", interface_gradient_metrics(m, metric_, region)},
                    {"output", "stress_at_comparison_angle.csv"}};
     const auto& a = m.automata;
