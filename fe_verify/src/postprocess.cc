@@ -11,6 +11,8 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/mixture/interface_gradient.hpp"
+#include "cermet/scene/interface_metric.hpp"
 
 namespace cermet::fe {
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/mixture/interface_gradient.hpp"
 
 namespace cermet::fe {
 

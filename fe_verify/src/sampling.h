@@ -10,7 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cermet/fe/material_point.hpp"
-#include "cermet/mixture/interface_gradient.hpp"
+#include "cermet/mixture/phase_map.hpp"
+
+namespace cermet::mixture {
+struct GridField;  // cermet/mixture/interface_gradient.hpp
+}
 
 namespace cermet::fe {
 

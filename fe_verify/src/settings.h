@@ -12,7 +12,6 @@
 
 #include "cermet/fe/material_point.hpp"
 #include "cermet/io/parameters.hpp"
-#include "cermet/mixture/interface_gradient.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cermet/mixture/phase_map.hpp"
 #include "cermet/scene/interface_metric.hpp"

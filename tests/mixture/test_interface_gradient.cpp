@@ -125,6 +125,7 @@ TEST(InterfaceGradient, LinearRampAcrossTheZoneGivesItsSlope) {
     const double mean = g * kZone / (s.length_scale_m / s.steps_per_length * centres(s));
     EXPECT_NEAR(p.mean_Pa_per_m / mean, 1.0, 2.5e-3);
     EXPECT_TRUE(p.full_length);
+    EXPECT_TRUE(p.reaches_binder);  // 0.4 μm of binder beyond the 1 μm zone
     // The normal is the radius (within 2°: cos > 0.9994).
     EXPECT_GT((p.nx * (p.x_m - kCentre) + p.ny * (p.y_m - kCentre)) / radius_of(p.x_m, p.y_m),
               0.9994);
@@ -280,10 +281,15 @@ TEST(InterfaceGradient, PathsShorterThanTheZoneAreReported) {
   s.zone_width_m = 0.3 * kUm;
   const auto r = interface_gradient(map, f, s, GradientRegion{});
   ASSERT_GT(r.paths.size(), 0u);
-  for (const auto& p : r.paths) EXPECT_TRUE(p.ends_in_zone);
+  for (const auto& p : r.paths) {
+    EXPECT_TRUE(p.ends_in_zone);
+    EXPECT_FALSE(p.reaches_binder);
+  }
   s.zone_width_m = kZone;
-  for (const auto& p : interface_gradient(map, f, s, GradientRegion{}).paths)
+  for (const auto& p : interface_gradient(map, f, s, GradientRegion{}).paths) {
     EXPECT_FALSE(p.ends_in_zone);
+    EXPECT_TRUE(p.reaches_binder);
+  }
 }
 
 TEST(InterfaceGradient, BendingRegionIsTheCentralPartAwayFromTheCylinders) {

@@ -270,6 +270,8 @@ InterfaceGradientResult interface_gradient(const PhaseMap& map, const GridField&
           if (!std::isfinite(v)) break;
           sigma[std::size_t(k)] = v;
           valid = k + 1;
+          if (map.phase[map.index_at_point(x, y)] == std::uint8_t(Phase::Binder))
+            p.reaches_binder = true;
         }
         if (valid < m + 1) {
           ++out.dropped;
@@ -301,12 +303,13 @@ InterfaceGradientResult interface_gradient(const PhaseMap& map, const GridField&
 
 nlohmann::json to_json(const InterfaceGradientResult& r) {
   std::vector<double> maxima, means;
-  std::size_t cut = 0, in_zone = 0;
+  std::size_t cut = 0, in_zone = 0, binder = 0;
   for (const auto& p : r.paths) {
     maxima.push_back(p.max_Pa_per_m * 1e-12);
     means.push_back(p.mean_Pa_per_m * 1e-12);
     cut += p.full_length ? 0 : 1;
     in_zone += p.ends_in_zone ? 1 : 0;
+    binder += p.reaches_binder ? 1 : 0;
   }
   nlohmann::json mean_stats = quartiles(means);
   const auto& s = r.settings;
@@ -326,6 +329,7 @@ nlohmann::json to_json(const InterfaceGradientResult& r) {
           {"dropped_shorter_than_h", r.dropped},
           {"paths_cut_short", cut},
           {"paths_ending_in_zone", in_zone},
+          {"paths_reaching_binder", binder},
           {"path_max_MPa_per_um", quartiles(maxima)},
           {"path_mean_MPa_per_um", mean_stats}};
 }
@@ -338,12 +342,12 @@ void write_gradient_paths_csv(const std::filesystem::path& file, const Interface
       << r.settings.length_scale_m * 1e6 << " um, s from " << -r.settings.inside_m * 1e6 << " to "
       << (r.settings.zone_width_m + r.settings.outside_m) * 1e6 << " um\n";
   out << "x_um,y_um,normal_x,normal_y,particle_id,length_um,max_MPa_per_um,mean_MPa_per_um,"
-         "full_length,ends_in_zone\n";
+         "full_length,ends_in_zone,reaches_binder\n";
   for (const auto& p : r.paths)
     out << p.x_m * 1e6 << ',' << p.y_m * 1e6 << ',' << p.nx << ',' << p.ny << ',' << p.particle
         << ',' << p.length_m * 1e6 << ',' << p.max_Pa_per_m * 1e-12 << ','
         << p.mean_Pa_per_m * 1e-12 << ',' << (p.full_length ? 1 : 0) << ','
-        << (p.ends_in_zone ? 1 : 0) << '\n';
+        << (p.ends_in_zone ? 1 : 0) << ',' << (p.reaches_binder ? 1 : 0) << '\n';
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 

@@ -1,5 +1,7 @@
 #include "cermet/scene/interface_metric.hpp"
 
+#include "cermet/mixture/interface_gradient.hpp"
+
 namespace cermet::scene {
 
 void declare_interface_metric_parameters(io::ParameterSchema& s) {

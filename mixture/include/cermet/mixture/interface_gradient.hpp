@@ -12,12 +12,12 @@
 // exactly, so a linear ramp is measured at its slope whatever the input form.
 #include <cstdint>
 #include <filesystem>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "cermet/mixture/gradient_region.hpp"
 #include "cermet/mixture/phase_map.hpp"
 
 namespace cermet::mixture {
@@ -42,22 +42,6 @@ struct GridField {
   /// node centres or where one of the four has no value (no extrapolation).
   double at(double x_m, double y_m) const;
 };
-
-/// Excluded disc of a region (a load point with its clearance).
-struct Disc {
-  double x_m = 0, y_m = 0, radius_m = 0;
-};
-
-/// Where paths may run: inside the box, outside every disc (default: everywhere).
-struct GradientRegion {
-  double x_min_m = -std::numeric_limits<double>::infinity();
-  double x_max_m = std::numeric_limits<double>::infinity();
-  double y_min_m = -std::numeric_limits<double>::infinity();
-  double y_max_m = std::numeric_limits<double>::infinity();
-  std::vector<Disc> excluded;
-  bool contains(double x_m, double y_m) const;
-};
-nlohmann::json to_json(const GradientRegion& region);
 
 /// The grid of the map's pixel centres over the region's bounding box (clipped to the map), no
 /// values yet: the grid scattered values are interpolated onto (finer than any field resolved
@@ -94,10 +78,11 @@ struct GradientPath {
   double x_m = 0, y_m = 0;  ///< anchor: midpoint of a pixel edge of the particle's c = 1 surface
   double nx = 0, ny = 0;    ///< unit outward normal
   std::int32_t particle = -1;
-  double length_m = 0;        ///< walked length from s = −inside (the full length unless cut)
-  double max_Pa_per_m = 0;    ///< largest |D_h| over the path
-  double mean_Pa_per_m = 0;   ///< mean |D_h| over the path's derivative positions
-  bool full_length = false;   ///< reached s = zone + outside
+  double length_m = 0;          ///< walked length from s = −inside (the full length unless cut)
+  double max_Pa_per_m = 0;      ///< largest |D_h| over the path
+  double mean_Pa_per_m = 0;     ///< mean |D_h| over the path's derivative positions
+  bool full_length = false;     ///< reached s = zone + outside
+  bool reaches_binder = false;  ///< one of its samples lies in a pure-binder pixel (c = 0)
   bool ends_in_zone = false;  ///< full length, but its end still in a graded pixel of its particle
 };
 

@@ -5,8 +5,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cermet/io/parameters.hpp"
-#include "cermet/mixture/interface_gradient.hpp"
+#include "cermet/mixture/gradient_region.hpp"
 #include "cermet/scene/specimen.hpp"
+
+namespace cermet::mixture {
+struct InterfaceGradientSettings;  // cermet/mixture/interface_gradient.hpp
+}
 
 namespace cermet::scene {
 
