@@ -17,10 +17,11 @@ target_compile_definitions(cermet_study PRIVATE
 cermet_add_executable(cermet-study SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cermet_study.cpp
                       LIBS cermet_study cermet_cli)
 
-# The seed paper's study (issue 4) at the scenes' resolution: the 7 interface strength ratios at
-# one seed, then narrow vs wide at ratio 0.7 (the narrow run is reused from the first sweep).
-# Not in `all` and not a test: 31 min measured with CERMET_STUDY_RANKS=2 on two loaded cores
-# (runs of 3-10 min each at d = 0.6 um; about twice that serially).
+# The seed paper's study at the scenes' resolution: the 7 interface strength ratios at one seed,
+# then narrow vs wide at ratio 0.7 (the narrow run is reused from the first sweep). Not in `all`
+# and not a test: the scenes run at the paper's 0.4 m/s (data/results/rate/README.md), about
+# 2.5 h of one core at d = 0.6 um (the 4 m/s screening run of data/results/study-default took
+# 9 min on 2 ranks).
 set(CERMET_STUDY_OUT ${CMAKE_BINARY_DIR}/study-default CACHE PATH "Output folder of the study-default target")
 # Ranks of the study: 1 runs it serially. With 2 or more it goes through mpirun (OpenMPI refuses to
 # run as root unless OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 are in the
