@@ -374,7 +374,7 @@ StagePlan Driver::plan_compare() {
             "interface gradient narrow / wide, " + what, v.is_number() ? v.get<double>() : NAN,
             ">=", tol.min_gradient_ratio,
             "paper Fig. 8: a wide graded zone lowers the stress gradient at the interface 2-3x; "
-            "issue 6 asks >= 1.5x in MCA and FE alike (the one operator, the same derivative "
+            "checked at >= 1.5x in MCA and FE alike (the one operator, the same derivative "
             "length and paths for both fields)"));
       };
       ratio_check("mca", "MCA field (median of path maxima)");
