@@ -128,6 +128,19 @@ json time_json(double wall_s, const std::vector<json>& records, int ranks) {
           {"mean_wall_time_per_computed_run_s", computed ? run_s / computed : 0.0}};
 }
 
+/// The head every study summary shares: program, version, wall time, the command, the status when
+/// runs failed, the scene and its resolved inputs.
+json study_summary(const std::string& command, double wall_s, int code,
+                   const cli::CommonOptions& opts, const io::Parameters& base) {
+  json summary = io::summary_header(kProgram, wall_s, opts.threads);
+  summary["command"] = command;
+  if (code != io::kExitOk) summary["status"] = "complete_with_failed_runs";
+  summary["scene"] = fs::absolute(opts.scene).string();
+  summary["overrides"] = opts.overrides;
+  summary["inputs"] = base.to_json();
+  return summary;
+}
+
 const std::vector<std::string> kSweepPlots = {"fig6a.png", "fig6a.svg", "fig6b.png", "fig6b.svg"};
 const std::vector<std::string> kConvergencePlots = {"convergence.png", "convergence.svg"};
 
@@ -269,12 +282,7 @@ int sweep(const cli::CommonOptions& opts, const io::Parameters& base, const po::
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int code = study::exit_code_of(records);
-  json summary = io::summary_header(kProgram, wall, opts.threads);
-  summary["command"] = "sweep";
-  if (code != io::kExitOk) summary["status"] = "complete_with_failed_runs";
-  summary["scene"] = fs::absolute(opts.scene).string();
-  summary["overrides"] = opts.overrides;
-  summary["inputs"] = base.to_json();
+  json summary = study_summary("sweep", wall, code, opts, base);
   summary["study"] = {
       {"axes", axes_json(axes)},
       {"structure_seeds", seeds},
@@ -383,12 +391,7 @@ int convergence(const cli::CommonOptions& opts, const io::Parameters& base,
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int code = study::exit_code_of(records);
-  json summary = io::summary_header(kProgram, wall, opts.threads);
-  summary["command"] = "convergence";
-  if (code != io::kExitOk) summary["status"] = "complete_with_failed_runs";
-  summary["scene"] = fs::absolute(opts.scene).string();
-  summary["overrides"] = opts.overrides;
-  summary["inputs"] = base.to_json();
+  json summary = study_summary("convergence", wall, code, opts, base);
   summary["study"] = {
       {"axes", axes_json(axes)}, {"runs", plan.size()}, {"threads_per_run", opts.threads}};
   summary["time"] = time_json(wall, records, ranks);
@@ -542,12 +545,7 @@ int rate(const cli::CommonOptions& opts, const io::Parameters& base, const po::v
   all.insert(all.end(), spread_records.begin(), spread_records.end());
   all.insert(all.end(), elastic_records.begin(), elastic_records.end());
   const int code = study::exit_code_of(all);
-  json summary = io::summary_header(kProgram, wall, opts.threads);
-  summary["command"] = "rate";
-  if (code != io::kExitOk) summary["status"] = "complete_with_failed_runs";
-  summary["scene"] = fs::absolute(opts.scene).string();
-  summary["overrides"] = opts.overrides;
-  summary["inputs"] = base.to_json();
+  json summary = study_summary("rate", wall, code, opts, base);
   summary["study"] = {
       {"axes", axes_json(axes)},
       {"spread_seeds_at_fastest_speed", extra},
