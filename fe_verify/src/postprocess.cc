@@ -48,9 +48,16 @@ class StressPostprocessor : public DataPostprocessor<2> {
     }
   }
   std::vector<std::string> get_names() const override {
-    return {"sigma_xx_MPa", "sigma_yy_MPa", "sigma_zz_MPa", "sigma_xy_MPa",
-            "sigma_int_MPa", "sigma_mean_MPa", "grad_sigma_int_MPa_per_um",
-            "grad_sigma_int_MPa_per_um", "grad_sigma_int_norm_MPa_per_um", "eq_plastic_strain"};
+    return {"sigma_xx_MPa",
+            "sigma_yy_MPa",
+            "sigma_zz_MPa",
+            "sigma_xy_MPa",
+            "sigma_int_MPa",
+            "sigma_mean_MPa",
+            "grad_sigma_int_MPa_per_um",
+            "grad_sigma_int_MPa_per_um",
+            "grad_sigma_int_norm_MPa_per_um",
+            "eq_plastic_strain"};
   }
   std::vector<DataComponentInterpretation::DataComponentInterpretation>
   get_data_component_interpretation() const override {
@@ -137,7 +144,8 @@ StressField::StressField(const ElastoplasticProblem& problem)
 StressField::~StressField() { dof_handler_.clear(); }
 
 void StressField::update() {
-  ElastoplasticProblem::Vector owned(dof_handler_.locally_owned_dofs(), problem_.mpi_communicator());
+  ElastoplasticProblem::Vector owned(dof_handler_.locally_owned_dofs(),
+                                     problem_.mpi_communicator());
   dealii::Vector<double> local(fe_.n_dofs_per_cell());
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
@@ -188,8 +196,7 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
   DataOut<2> data_out;
   data_out.attach_triangulation(problem_.triangulation());
   const auto u = problem_.total_displacement();
-  data_out.add_data_vector(problem_.dof_handler(), u,
-                           std::vector<std::string>(2, "displacement_m"),
+  data_out.add_data_vector(problem_.dof_handler(), u, std::vector<std::string>(2, "displacement_m"),
                            std::vector<DataComponentInterpretation::DataComponentInterpretation>(
                                2, DataComponentInterpretation::component_is_part_of_vector));
   StressPostprocessor postprocessor;
@@ -293,7 +300,8 @@ nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressFiel
       for (const auto& x : samples)
         if (x.found) {
           sig.push_back(x.sigma_int_Pa * 1e-6);
-          grad.push_back(std::hypot(x.grad_sigma_int_Pa_per_m[0], x.grad_sigma_int_Pa_per_m[1]) * 1e-12);
+          grad.push_back(std::hypot(x.grad_sigma_int_Pa_per_m[0], x.grad_sigma_int_Pa_per_m[1]) *
+                         1e-12);
         }
       out["grid"] = {{"output", {prefix + "grid.csv", prefix + "grid.h5"}},
                      {"nx", grid.nx},

@@ -60,8 +60,10 @@ nlohmann::json run(const io::Parameters& params, const RunContext& context,
   const mixture::PhaseMap* compare = compare_in;
   if (!compare && settings.compare_phase_map) {
     if (settings.problem != Problem::Rve)
-      params.fail("fe.compare_phase_map", "only the RVE problem compares two maps", "fe.problem = rve");
-    compare_storage = load_phase_map(settings, settings.compare_phase_map, params, "fe.compare_phase_map");
+      params.fail("fe.compare_phase_map", "only the RVE problem compares two maps",
+                  "fe.problem = rve");
+    compare_storage =
+        load_phase_map(settings, settings.compare_phase_map, params, "fe.compare_phase_map");
     compare = &compare_storage;
   }
   // A bad point file is an input error: find it before the solve, not after.
@@ -70,11 +72,12 @@ nlohmann::json run(const io::Parameters& params, const RunContext& context,
   nlohmann::json j;
   j["settings"] = to_json(settings);
   j["specimen"] = scene::to_json(settings.specimen);
-  j["materials"] = {{"binder", mixture::to_json(law.binder)}, {"ceramic", mixture::to_json(law.ceramic)}};
+  j["materials"] = {{"binder", mixture::to_json(law.binder)},
+                    {"ceramic", mixture::to_json(law.ceramic)}};
   j["phase_map"] = describe_map(*map, map_source);
   if (compare)
-    j["compare_phase_map"] = describe_map(
-        *compare, compare_in ? "given" : settings.compare_phase_map->string());
+    j["compare_phase_map"] =
+        describe_map(*compare, compare_in ? "given" : settings.compare_phase_map->string());
   if (settings.problem == Problem::Rve) {
     j["rve"] = run_rve(settings, law, *map, compare, context);
     if (context.bench && ParallelSession::rank() == 0) print_bench(j["rve"]["main"], "rve");

@@ -1,10 +1,21 @@
 #pragma once
 // Small builders shared by the MCA tests: homogeneous blocks of one material.
+#include <string>
+
+#include "cermet/io/parameters.hpp"
 #include "cermet/mca/model.hpp"
+#include "cermet/mca/run_scene.hpp"
 #include "cermet/mca/solver.hpp"
 #include "cermet/mixture/material_law.hpp"
 
 namespace cermet::mca::test_support {
+
+/// A scene from INI text against cermet-mca's full schema (file name "test.ini" in messages).
+inline io::Parameters scene_from_ini(const std::string& ini) {
+  io::ParameterSchema schema;
+  declare_scene_parameters(schema);
+  return io::Parameters::parse(schema, ini, "test.ini");
+}
 
 inline mixture::Material elastic_material(double E_Pa, double nu, double rho = 8000.0) {
   mixture::Material m;

@@ -14,9 +14,7 @@ namespace mx = cermet::mixture;
 namespace {
 
 cermet::io::Parameters scene(const std::string& ini) {
-  cermet::io::ParameterSchema schema;
-  declare_scene_parameters(schema);
-  return cermet::io::Parameters::parse(schema, ini, "test.ini");
+  return cermet::mca::test_support::scene_from_ini(ini);
 }
 
 TEST(Bending, ElasticBeamFollowsTimoshenko) {
