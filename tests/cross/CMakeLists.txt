@@ -31,9 +31,11 @@ set(_checks
   "bending_correlation_wide|sigma_int Pearson correlation, MCA vs FE, wide"
   "rve_modulus|RVE effective Young's modulus"
   "multiscale_stiffness|multiscale bending stiffness")
+set(_check_tests cross_report_offline)
 foreach(entry ${_checks})
   string(REPLACE "|" ";" entry "${entry}")
   list(GET entry 0 name)
+  list(APPEND _check_tests cross_${name})
   list(GET entry 1 pattern)
   add_test(NAME cross_${name} COMMAND ${_check} checks ${_out}/summary.json "${pattern}")
   set_tests_properties(cross_${name} PROPERTIES FIXTURES_REQUIRED cross_outputs LABELS "cross")
@@ -52,8 +54,8 @@ add_test(NAME cross_pipeline_reuse
 set_tests_properties(cross_pipeline_reuse PROPERTIES FIXTURES_REQUIRED cross_outputs
                      LABELS "cross;pipeline" TIMEOUT 600)
 # It rewrites the outputs the checks read: run it after them.
-set_tests_properties(cross_pipeline_reuse PROPERTIES DEPENDS
-  "cross_report_offline;cross_bending_l2_narrow;cross_bending_correlation_narrow;cross_gradient_ratio_mca;cross_gradient_ratio_fe;cross_rve_modulus;cross_multiscale_stiffness")
+# (the list is built with the checks, so that a renamed check cannot race it).
+set_tests_properties(cross_pipeline_reuse PROPERTIES DEPENDS "${_check_tests}")
 
 # Bad input stops before any stage runs: exit 2, one line naming the key, nothing written.
 cermet_add_cli_test(pipeline_unknown_stage EXPECT_EXIT 2
