@@ -2,6 +2,7 @@
 # runs; plots by the matplotlib scripts in pipelines/report/.
 add_library(cermet_study STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/study/plan.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/study/statistics.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/execute.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/convergence.cpp
@@ -10,7 +11,7 @@ add_library(cermet_study STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_session.cpp)
 target_include_directories(cermet_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cermet_study PUBLIC cermet_mca cermet_structure cermet_io MPI::MPI_CXX
-                      PRIVATE cermet_warnings)
+                      PRIVATE Boost::headers cermet_warnings)
 target_compile_definitions(cermet_study PRIVATE
                            CERMET_REPORT_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/report")
 

@@ -2,6 +2,7 @@
 # convergence end to end on the tiny scene; the MPI sweep against the serial one.
 cermet_add_gtest(test_study_unit
   SOURCES test_study_plan.cpp test_study_table.cpp test_study_convergence.cpp test_study_rate.cpp
+          test_study_statistics.cpp
   LIBS cermet_study
   LABELS unit study)
 
