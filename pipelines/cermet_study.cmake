@@ -46,3 +46,24 @@ add_custom_target(study-default
   DEPENDS cermet-study
   USES_TERMINAL
   COMMENT "The seed paper's interface study (Fig. 6; wide vs narrow) into ${CERMET_STUDY_OUT}")
+
+# The seed paper's whole study (data/scenes/paper/study.ini): Fig. 6 over seven strength ratios,
+# the wide zones, the modified surface layer, the pre-fracture Fig. 8 state and the resolution of
+# a wide point, each a sweep over structure seeds; then the claims and every figure into
+# data/results/paper-study/. Not in `all` and not a test. Cost (README, "The paper's study"): the
+# screening tier ~2.5 core-hours, the paper tier ~100 core-hours. Interrupted, it resumes: complete
+# runs in CERMET_PAPER_RUNS are reused. Ranks: CERMET_STUDY_RANKS (mpirun as root needs the
+# OMPI_ALLOW_RUN_AS_ROOT variables in the caller's environment).
+set(CERMET_PAPER_TIER screening CACHE STRING
+    "Tier of the paper-study target: screening or paper (data/scenes/paper/study.ini)")
+set(CERMET_PAPER_RUNS ${PROJECT_SOURCE_DIR}/out/paper-study CACHE PATH
+    "Run folders of the paper-study target (one subfolder per tier)")
+find_package(Python3 COMPONENTS Interpreter)
+add_custom_target(paper-study
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/pipelines/paper_study/run_paper_study.py
+          --tier ${CERMET_PAPER_TIER} --ranks ${CERMET_STUDY_RANKS}
+          --bin-dir $<TARGET_FILE_DIR:cermet-study> --runs ${CERMET_PAPER_RUNS}/${CERMET_PAPER_TIER}
+          --results ${PROJECT_SOURCE_DIR}/data/results/paper-study
+  DEPENDS cermet-study
+  USES_TERMINAL
+  COMMENT "The seed paper's study, tier ${CERMET_PAPER_TIER}, into data/results/paper-study")

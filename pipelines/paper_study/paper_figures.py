@@ -1,0 +1,447 @@
+#!/usr/bin/python3
+"""Figures, tables and README of the seed paper's study from its part folders (run_paper_study.py).
+
+Writes into --results: fig6a.png, fig6b.png (strength, critical angle, fracture energy against the
+interface strength ratio, mean and 95 % CI over seeds, every seed as a dot), fig7_ratio0.7.png and
+fig7_ratio2.5.png (crack patterns of seed 1 at the snapshot angles, one row), fig8.png (sigma_int
+in the central part at the comparison angle, narrow vs wide, one colour scale), load_curves.png
+(every point's load curve, mean and min-max band over seeds), hardening_slope.png, per-part run
+and statistics tables (<part>_runs.csv, <part>_stats.csv; sweep_stats.csv is Fig. 6's) and
+README.md (tier, commands, versions, wall time and automaton-steps of every part, the claims).
+The intervals come from cermet-study's sweep_stats.csv (docs/theory/statistics.md); nothing here
+computes a statistic that the tool reports.
+"""
+import argparse
+import configparser
+import csv
+import glob
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.tri as mtri  # noqa: E402
+import numpy as np  # noqa: E402
+
+METRICS = [("strength_normalized", "normalized strength σ_f/σ_t^NiCr"),
+           ("critical_angle_deg", "critical bending angle α_c (°)"),
+           ("fracture_energy_normalized_deg", "fracture energy (normalized stress · °)")]
+
+
+def num(text):
+    try:
+        x = float(text)
+        return x if math.isfinite(x) else math.nan
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+class Part:
+    """One part folder: its per-run rows, its per-point statistics and its varied keys."""
+
+    def __init__(self, name, folder):
+        self.name, self.folder = name, folder
+        self.runs = read_csv(os.path.join(folder, "sweep.csv"))
+        stats = os.path.join(folder, "sweep_stats.csv")
+        self.stats = read_csv(stats) if os.path.isfile(stats) else []
+        header = list(self.runs[0].keys()) if self.runs else []
+        self.axes = header[1:header.index("seed")] if "seed" in header else []
+
+    def points(self):
+        """Distinct combinations of the varied values, in plan order."""
+        seen = []
+        for r in self.runs:
+            key = tuple(r[a] for a in self.axes)
+            if key not in seen:
+                seen.append(key)
+        return seen
+
+    def runs_at(self, point):
+        return [r for r in self.runs if tuple(r[a] for a in self.axes) == tuple(point)]
+
+    def stat_at(self, point):
+        for s in self.stats:
+            if tuple(s.get(a) for a in self.axes) == tuple(point):
+                return s
+        return None
+
+    def label(self, point):
+        return ", ".join(f"{a.split('.')[-1]}={v}" for a, v in zip(self.axes, point))
+
+
+def interval(stat, metric):
+    """(mean, low, high) of a metric at a point from sweep_stats.csv; low/high nan if undefined."""
+    if stat is None:
+        return math.nan, math.nan, math.nan
+    m = num(stat.get(f"{metric}_mean"))
+    lo, hi = num(stat.get(f"{metric}_ci95_low")), num(stat.get(f"{metric}_ci95_high"))
+    return m, lo, hi
+
+
+def plot_metric(ax, parts, metric, label):
+    fig6 = parts.get("fig6")
+    series = []
+    if fig6:
+        series.append((fig6, lambda p: True, "narrow", "C0", "o", 0.0))
+    if "wide_linear" in parts:
+        wl = parts["wide_linear"]
+        for i, w in enumerate(sorted({r["interface.width_um"] for r in wl.runs}, key=float)):
+            series.append((wl, (lambda w: lambda p: p[wl.axes.index("interface.width_um")] == w)(w),
+                           f"wide, linear {w} µm", f"C{i + 1}", "s", 0.03 * (i + 1)))
+    if "wide_power" in parts:
+        series.append((parts["wide_power"], lambda p: True, "wide, power p = 2, 0.8 µm", "C5",
+                       "D", -0.03))
+    for part, keep, name, colour, marker, dx in series:
+        ri = part.axes.index("interface.strength_ratio") if "interface.strength_ratio" in part.axes \
+            else None
+        if ri is None:
+            continue
+        xs, ms, los, his = [], [], [], []
+        for p in part.points():
+            if not keep(p):
+                continue
+            x = num(p[ri]) + dx
+            for r in part.runs_at(p):
+                y = num(r.get(metric))
+                bound = metric == "critical_angle_deg" and math.isnan(y)
+                if bound:  # no failure by the angle limit: the final angle is a lower bound
+                    y = num(r.get("final_angle_deg"))
+                ax.plot([x], [y], "^" if bound else ".", color=colour, alpha=0.35, ms=5,
+                        mfc="none" if bound else colour)
+            m, lo, hi = interval(part.stat_at(p), metric)
+            xs.append(x), ms.append(m), los.append(lo), his.append(hi)
+        xs, ms, los, his = map(np.array, (xs, ms, los, his))
+        if len(xs) == 0:
+            continue
+        err = np.array([ms - los, his - ms])
+        err = np.where(np.isfinite(err), err, 0.0)
+        ax.errorbar(xs, ms, yerr=err, fmt=marker + "-" if part is fig6 else marker, color=colour,
+                    capsize=3, label=name, ms=5)
+    ax.set_xlabel("interface strength σ_t^bound / σ_t^NiCr")
+    ax.set_ylabel(label)
+    ax.grid(alpha=0.3)
+
+
+def seeds_note(parts):
+    n = {p.name: len({r["seed"] for r in p.runs}) for p in parts.values()}
+    return ", ".join(f"{k}: {v}" for k, v in n.items() if k in ("fig6", "wide_linear",
+                                                                  "wide_power"))
+
+
+def fig6(parts, tier_text, out):
+    note = (f"mean and 95 % CI (Student t) over seeds ({seeds_note(parts)}); dots: single seeds; "
+            f"open triangles: no failure by the angle limit (final angle, a lower bound)")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
+    for ax, (m, lab) in zip(axes, METRICS[:2]):
+        plot_metric(ax, parts, m, lab)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Fig. 6a — strength and critical angle vs interface strength\n" + tier_text,
+                 fontsize=9)
+    fig.text(0.5, 0.005, note, ha="center", fontsize=7)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(os.path.join(out, "fig6a.png"), dpi=130)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(6, 4.3))
+    plot_metric(ax, parts, *METRICS[2])
+    ax.legend(fontsize=7)
+    fig.suptitle("Fig. 6b — fracture energy vs interface strength\n" + tier_text, fontsize=9)
+    fig.text(0.5, 0.005, note, ha="center", fontsize=6)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.savefig(os.path.join(out, "fig6b.png"), dpi=130)
+    plt.close(fig)
+
+
+def angle_of(path):
+    m = re.search(r"alpha_([0-9.]+)_deg", os.path.basename(path))
+    return float(m.group(1)) if m else math.inf
+
+
+def fig7(parts, out):
+    made = []
+    fig6p = parts.get("fig6")
+    if not fig6p:
+        return made
+    ri = fig6p.axes.index("interface.strength_ratio")
+    for ratio in ("0.7", "2.5"):
+        runs = [r for r in fig6p.runs if num(r[fig6p.axes[ri]]) == float(ratio) and r["seed"] == "1"]
+        if not runs:
+            continue
+        folder = os.path.join(fig6p.folder, runs[0]["run_dir"])
+        images = sorted(glob.glob(os.path.join(folder, "crack_alpha_*_deg.png")), key=angle_of)
+        if os.path.isfile(os.path.join(folder, "crack_final.png")):
+            images.append(os.path.join(folder, "crack_final.png"))
+        if not images:
+            continue
+        fig, axes = plt.subplots(1, len(images), figsize=(2.6 * len(images), 1.35))
+        for ax, img in zip(np.atleast_1d(axes), images):
+            ax.imshow(plt.imread(img))
+            a = angle_of(img)
+            final = num(runs[0].get("final_angle_deg"))
+            ax.set_title(f"α = {a:g}°" if math.isfinite(a) else f"final, α = {final:.2f}°",
+                         fontsize=8)
+            ax.axis("off")
+        fig.suptitle(f"Fig. 7 — crack pattern, σ_t^bound = {ratio} σ_t^NiCr (seed 1, narrow)",
+                     fontsize=9)
+        fig.tight_layout()
+        name = f"fig7_ratio{ratio}.png"
+        fig.savefig(os.path.join(out, name), dpi=150)
+        plt.close(fig)
+        made.append(name)
+    return made
+
+
+def fig8(parts, out):
+    part = parts.get("fig8")
+    if not part:
+        return False
+    ki = part.axes.index("interface.kind")
+    fields = {}
+    for kind in ("narrow", "wide"):
+        runs = [r for r in part.runs if r[part.axes[ki]] == kind and r["seed"] == "1"]
+        if not runs:
+            return False
+        folder = os.path.join(part.folder, runs[0]["run_dir"])
+        path = os.path.join(folder, "stress_at_comparison_angle.csv")
+        if not os.path.isfile(path):
+            return False
+        rows = read_csv(path)
+        with open(path) as f:
+            first = f.readline().strip("# \n")
+        x = np.array([num(r["x_um"]) for r in rows])
+        y = np.array([num(r["y_um"]) for r in rows])
+        xr = np.array([num(r["x_ref_um"]) for r in rows])
+        s = np.array([num(r["sigma_int_MPa"]) for r in rows])
+        centre = 0.5 * (xr.min() + xr.max())
+        keep = np.abs(xr - centre) <= 30.0
+        fields[kind] = (x[keep], y[keep], s[keep], first, num(runs[0].get(
+            "gradient_path_max_median_MPa_per_um")))
+    vmax = float(np.nanpercentile(np.concatenate([f[2] for f in fields.values()]), 99.5))
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.2))
+    for ax, (kind, (x, y, s, first, g)) in zip(axes, fields.items()):
+        tri = mtri.Triangulation(x, y)
+        # Drop the long triangles of the Delaunay hull: the field lives on the automata only.
+        e = np.array([max(np.hypot(x[a] - x[b], y[a] - y[b]) for a, b in ((t[0], t[1]),
+                      (t[1], t[2]), (t[2], t[0]))) for t in tri.triangles])
+        tri.set_mask(e > 2.5 * np.median(e))
+        im = ax.tripcolor(tri, s, shading="gouraud", cmap="jet", vmin=0.0, vmax=vmax)
+        ax.set_aspect("equal")
+        ax.set_title(f"({'a' if kind == 'narrow' else 'b'}) {kind} interfaces — {first}; median "
+                     f"of the paths' largest |dσ_int/dn| {g:.1f} MPa/µm", fontsize=8)
+        ax.set_ylabel("y (µm)")
+    axes[-1].set_xlabel("x (µm)")
+    fig.colorbar(im, ax=list(axes), label="stress intensity σ_int (MPa)", shrink=0.9)
+    fig.suptitle("Fig. 8 — stress intensity in the central part (|x − W/2| ≤ 30 µm), seed 1, "
+                 "fracture off", fontsize=9)
+    fig.savefig(os.path.join(out, "fig8.png"), dpi=140)
+    plt.close(fig)
+    return True
+
+
+def load_curves(parts, out):
+    shown = [p for p in parts.values() if p.runs]
+    if not shown:
+        return False
+    fig, axes = plt.subplots(len(shown), 1, figsize=(8, 2.8 * len(shown)), squeeze=False)
+    for ax, part in zip(axes[:, 0], shown):
+        for i, p in enumerate(part.points()):
+            curves = []
+            for r in part.runs_at(p):
+                path = os.path.join(part.folder, r["run_dir"], "series.csv")
+                if r.get("status") != "complete" or not os.path.isfile(path):
+                    continue
+                rows = read_csv(path)
+                a = np.array([num(q["bending_angle_deg"]) for q in rows])
+                s = np.array([num(q["normalized_stress"]) for q in rows])
+                curves.append((a, s))
+            if not curves:
+                continue
+            end = max(c[0].max() for c in curves)
+            grid = np.linspace(0.0, end, 300)
+            ys = np.array([np.where(grid <= c[0].max(), np.interp(grid, c[0], c[1]), np.nan)
+                           for c in curves])
+            have = np.sum(np.isfinite(ys), axis=0)
+            mean = np.where(have > 0, np.nanmean(np.where(np.isfinite(ys), ys, 0), axis=0) *
+                            len(curves) / np.maximum(have, 1), np.nan)
+            colour = f"C{i % 10}"
+            ax.plot(grid, mean, color=colour, lw=1.2, label=f"{part.label(p)} (n={len(curves)})")
+            if len(curves) > 1:
+                band = have >= 2
+                lo = np.where(band, np.nanmin(ys, axis=0), np.nan)
+                hi = np.where(band, np.nanmax(ys, axis=0), np.nan)
+                ax.fill_between(grid, lo, hi, color=colour, alpha=0.18, lw=0)
+        ax.set_title(f"part {part.name}: mean over seeds (line) and min-max band", fontsize=8)
+        ax.set_ylabel("σ / σ_t^NiCr")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    axes[-1, 0].set_xlabel("bending angle α (°)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "load_curves.png"), dpi=120)
+    plt.close(fig)
+    return True
+
+
+def hardening(parts, out):
+    part = parts.get("fig8")
+    if not part:
+        return False
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for ax, metric, lab in ((axes[0], "hardening_slope_per_deg", "hardening slope (1/°)"),
+                            (axes[1], "initial_slope_per_deg", "initial slope (1/°)")):
+        for i, p in enumerate(part.points()):
+            ys = [num(r.get(metric)) for r in part.runs_at(p)]
+            ax.plot([i] * len(ys), ys, ".", color="gray", alpha=0.6)
+            m, lo, hi = interval(part.stat_at(p), metric)
+            err = [[m - lo if math.isfinite(lo) else 0], [hi - m if math.isfinite(hi) else 0]]
+            ax.errorbar([i], [m], yerr=err, fmt="o", color=f"C{i}", capsize=4)
+        ax.set_xticks(range(len(part.points())))
+        ax.set_xticklabels([part.label(p) for p in part.points()], fontsize=8)
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Slopes of the bending load curve, pre-fracture state (fracture off) — mean and "
+                 "95 % CI over seeds", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "hardening_slope.png"), dpi=130)
+    plt.close(fig)
+    return True
+
+
+def part_cost(part, log_entry):
+    complete = [r for r in part.runs if r.get("status") == "complete"]
+    steps = sum(num(r.get("steps")) * num(r.get("automata")) for r in complete
+                if math.isfinite(num(r.get("steps"))))
+    run_wall = sum(num(r.get("wall_time_s")) for r in complete
+                   if math.isfinite(num(r.get("wall_time_s"))))
+    return {"runs": len(part.runs), "complete": len(complete),
+            "seeds": len({r["seed"] for r in part.runs}), "automaton_steps": steps,
+            "run_wall_time_s": run_wall, "part_wall_time_s": log_entry.get("wall_time_s"),
+            "ranks": log_entry.get("ranks"), "command": log_entry.get("command", "")}
+
+
+def versions(parts):
+    cermet = set()
+    for p in parts.values():
+        for r in p.runs[:1]:
+            path = os.path.join(p.folder, r["run_dir"], "summary.json")
+            if os.path.isfile(path):
+                with open(path) as f:
+                    cermet.add(json.load(f).get("version", "?"))
+    return {"cermet": sorted(cermet), "python": platform.python_version(),
+            "numpy": np.__version__, "matplotlib": matplotlib.__version__}
+
+
+def readme(parts, tier, tier_name, log, figures, out, study_path):
+    costs = {n: part_cost(p, log.get(n, {})) for n, p in parts.items()}
+    total_steps = sum(c["automaton_steps"] for c in costs.values())
+    total_run = sum(c["run_wall_time_s"] for c in costs.values())
+    total_part = sum(c["part_wall_time_s"] or 0 for c in costs.values())
+    v = versions(parts)
+    lines = [f"# The seed paper's study — tier `{tier_name}`", "",
+             f"Tier: {tier.get('describe', '')}.", "",
+             "Regenerate (reuses every complete run in the run folders):", "", "```sh",
+             f"cmake --build build --target paper-study    # CERMET_PAPER_TIER={tier_name}",
+             f"# or: pipelines/paper_study/run_paper_study.py --tier {tier_name} --ranks 2",
+             "```", "",
+             f"Study definition: `{os.path.relpath(study_path, os.path.dirname(os.path.dirname(out)) + '/..')}`; "
+             "statistics: `docs/theory/statistics.md`; claims: `docs/theory/paper-claims.md`.", "",
+             "## Cost of every part", "",
+             "| part | runs (complete) | seeds | automaton-steps | run time (core-s) | part wall (s) | ranks |",
+             "|---|---|---|---|---|---|---|"]
+    for n, c in costs.items():
+        pw = f"{c['part_wall_time_s']:.0f}" if c["part_wall_time_s"] else "–"
+        lines.append(f"| {n} | {c['runs']} ({c['complete']}) | {c['seeds']} | "
+                     f"{c['automaton_steps']:.3g} | {c['run_wall_time_s']:.0f} | {pw} | "
+                     f"{c['ranks'] or '–'} |")
+    lines += [f"| **all** | {sum(c['runs'] for c in costs.values())} | | {total_steps:.3g} | "
+              f"{total_run:.0f} ({total_run / 3600:.2f} core-h) | {total_part:.0f} | |", "",
+              "Commands of the parts:", "", "```sh"]
+    lines += [c["command"] for c in costs.values() if c["command"]]
+    lines += ["```", "", "## Figures and tables", ""]
+    lines += [f"- `{f}`" for f in figures]
+    lines += [f"- `{n}_runs.csv`, `{n}_stats.csv`: every run, and mean/std/95 % CI per point"
+              for n in parts]
+    lines += ["- `sweep_stats.csv`: Fig. 6's statistics (= `fig6_stats.csv`)",
+              "- `claims.md`, `claims.json`: the paper's claims, one by one", "",
+              "## Versions", "",
+              f"cermet {', '.join(v['cermet'])}; python {v['python']}, numpy {v['numpy']}, "
+              f"matplotlib {v['matplotlib']}; made {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
+              ""]
+    claims = os.path.join(out, "claims.md")
+    if os.path.isfile(claims):
+        with open(claims) as f:
+            lines += ["## The paper's claims", "", f.read().split("\n", 1)[-1]]
+    return "\n".join(lines) + "\n", {"parts": costs, "automaton_steps": total_steps,
+                                     "run_wall_time_s": total_run, "versions": v}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", required=True)
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--tier", required=True)
+    ap.add_argument("--parts", default="")
+    a = ap.parse_args()
+    cfg = configparser.ConfigParser(interpolation=None, inline_comment_prefixes=None)
+    cfg.optionxform = str
+    cfg.read(a.study)
+    tier = cfg[f"tier.{a.tier}"]
+    names = [p for p in a.parts.split(",") if p]
+    parts = {n: Part(n, os.path.join(a.runs, n)) for n in names
+             if os.path.isfile(os.path.join(a.runs, n, "sweep.csv"))}
+    log = {}
+    if os.path.isfile(os.path.join(a.runs, "parts.json")):
+        with open(os.path.join(a.runs, "parts.json")) as f:
+            log = json.load(f)
+    os.makedirs(a.results, exist_ok=True)
+    tier_text = f"tier {a.tier}: {tier.get('describe', '')}"
+    tier_text = tier_text if len(tier_text) < 130 else tier_text[:127] + "…"
+    figures = []
+    if "fig6" in parts:
+        fig6(parts, tier_text, a.results)
+        figures += ["fig6a.png", "fig6b.png"]
+    figures += fig7(parts, a.results)
+    if fig8(parts, a.results):
+        figures.append("fig8.png")
+    if load_curves(parts, a.results):
+        figures.append("load_curves.png")
+    if hardening(parts, a.results):
+        figures.append("hardening_slope.png")
+    for n, p in parts.items():
+        shutil.copyfile(os.path.join(p.folder, "sweep.csv"), os.path.join(a.results, f"{n}_runs.csv"))
+        if p.stats:
+            shutil.copyfile(os.path.join(p.folder, "sweep_stats.csv"),
+                            os.path.join(a.results, f"{n}_stats.csv"))
+    if "fig6" in parts and parts["fig6"].stats:
+        shutil.copyfile(os.path.join(parts["fig6"].folder, "sweep_stats.csv"),
+                        os.path.join(a.results, "sweep_stats.csv"))
+    text, summary = readme(parts, tier, a.tier, log, figures, a.results, a.study)
+    claims_json = os.path.join(a.results, "claims.json")
+    if os.path.isfile(claims_json):
+        with open(claims_json) as f:
+            summary["claims"] = json.load(f)
+    summary.update({"tier": a.tier, "tier_describe": tier.get("describe", ""), "figures": figures})
+    for name, content in (("README.md", text), ("summary.json", json.dumps(summary, indent=1))):
+        tmp = os.path.join(a.results, f".{name}.tmp")
+        with open(tmp, "w") as f:
+            f.write(content)
+        os.replace(tmp, os.path.join(a.results, name))
+    print(f"paper_figures: {len(figures)} figures, {len(parts)} parts -> {a.results}",
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
