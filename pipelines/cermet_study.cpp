@@ -165,9 +165,32 @@ std::string plot_note(const cli::CommonOptions& opts, const io::Parameters& base
   return buf;
 }
 
+/// `text` right-aligned in `width` columns, counting UTF-8 characters (the "±"), not bytes.
+std::string right_aligned(const std::string& text, std::size_t width) {
+  std::size_t chars = 0;
+  for (unsigned char c : text) chars += (c & 0xC0) != 0x80;
+  return std::string(width > chars ? width - chars : 0, ' ') + text;
+}
+
+/// A metric at a point: "mean ± half-width of its 95 % interval (n)", or "mean (n=1)" where one
+/// seed gives no interval (docs/theory/statistics.md §4).
+std::string mean_cell(const json& s) {
+  if (!s.contains("mean")) return "-";
+  char b[64];
+  if (s["ci95_half"].is_number())
+    std::snprintf(b, sizeof b, "%.4g ± %.2g (%ld)", s["mean"].get<double>(),
+                  s["ci95_half"].get<double>(), s["n"].get<long>());
+  else
+    std::snprintf(b, sizeof b, "%.4g (n=%ld)", s["mean"].get<double>(), s["n"].get<long>());
+  return b;
+}
+
 void print_stats(const std::vector<Axis>& axes, const json& stats, const json& checks) {
-  std::printf("%-34s %4s %20s %20s %20s %9s  %s\n", "point", "runs", "strength (mean+-std)",
-              "crit. angle, deg", "energy", "interface", "modes");
+  constexpr std::size_t kWidth = 24;
+  std::printf(
+      "%-34s %4s %s %s %s %s  %s\n", "point", "runs", right_aligned("strength", kWidth).c_str(),
+      right_aligned("crit. angle, deg", kWidth).c_str(), right_aligned("energy", kWidth).c_str(),
+      right_aligned("interface", kWidth).c_str(), "modes");
   for (const auto& row : stats) {
     std::string point;
     for (const auto& a : axes)
@@ -175,20 +198,19 @@ void print_stats(const std::vector<Axis>& axes, const json& stats, const json& c
                row["values"][a.key].get<std::string>();
     if (point.empty()) point = "(scene)";
     const auto cell = [&](const char* m) {
-      const json& s = row["metrics"][m];
-      char b[48];
-      if (!s.contains("mean")) return std::string("-");
-      std::snprintf(b, sizeof b, "%.4g +- %.2g", s["mean"].get<double>(), s["std"].get<double>());
-      return std::string(b);
+      return right_aligned(mean_cell(row["metrics"][m]), kWidth);
     };
     std::string modes;
     for (const auto& [mode, n] : row["fracture_modes"].items())
       modes += (modes.empty() ? "" : " ") + mode + ":" + std::to_string(n.get<int>());
-    std::printf("%-34s %4ld %20s %20s %20s %9s  %s\n", point.c_str(), row["runs"].get<long>(),
+    std::printf("%-34s %4ld %s %s %s %s  %s\n", point.c_str(), row["runs"].get<long>(),
                 cell("strength_normalized").c_str(), cell("critical_angle_deg").c_str(),
                 cell("fracture_energy_normalized_deg").c_str(), cell("interface_share").c_str(),
                 modes.c_str());
   }
+  std::printf(
+      "(mean ± half-width of its 95 %% Student-t interval over the seeds (n); one seed: "
+      "no interval)\n");
   for (const auto& c : checks)
     std::printf("check %-4s %s = %s (%s; paper: %s)\n", c["passed"].get<bool>() ? "ok" : "MISS",
                 c["check"].get<std::string>().c_str(), c["value"].dump().c_str(),
@@ -288,7 +310,10 @@ int sweep(const cli::CommonOptions& opts, const io::Parameters& base, const po::
       {"structure_seeds", seeds},
       {"runs", plan.size()},
       {"threads_per_run", opts.threads},
-      {"distribution", "static round-robin over MPI ranks (run i on rank i mod N)"}};
+      {"distribution", "static round-robin over MPI ranks (run i on rank i mod N)"},
+      {"intervals",
+       "ci95_*: the 95 % Student-t interval of the mean over a point's complete runs, null for "
+       "fewer than two (docs/theory/statistics.md)"}};
   summary["time"] = time_json(wall, records, ranks);
   summary["runs"] = runs_json(axes, records);
   summary["table"] = stats;
@@ -595,8 +620,9 @@ int main(int argc, char** argv) {
   program.description =
       "Parameter studies over a scene on the MCA solver. 'sweep': every combination of the --vary "
       "values times the structure seeds, one run each (reused when complete with the same inputs), "
-      "into OUT/runs/; sweep.csv (one row per run), sweep_stats.csv (mean, std, min, max over "
-      "seeds), fig6a/fig6b plots (PNG, SVG) and summary.json. 'convergence': the scene at several "
+      "into OUT/runs/; sweep.csv (one row per run), sweep_stats.csv (mean, std, min, max and the "
+      "95 % Student-t interval of the mean over seeds), fig6a/fig6b plots (PNG, SVG; mean and 95 % "
+      "interval) and summary.json. 'convergence': the scene at several "
       "automaton sizes and time-step safety factors, each run's relative error against the finest "
       "in strength, critical angle and fracture energy, its wall time, and the cheapest setting "
       "within --tolerance; convergence.csv, convergence.png/.svg, summary.json. 'rate': a bending "

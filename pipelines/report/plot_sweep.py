@@ -2,9 +2,10 @@
 """Fig. 6 of the seed paper from a cermet-study sweep (sweep_stats.csv).
 
 fig6a: normalized strength (left axis) and critical bending angle (right axis) against the first
-varied key; fig6b: fracture energy against it. Markers are the mean over the structure seeds,
-bars the min-max range, the band +-1 standard deviation. Further varied keys give one line
-style each. Writes PNG and SVG into --out-dir. Exit code 4: matplotlib is missing.
+varied key; fig6b: fracture energy against it. Markers are the mean over the structure seeds, bars
+its 95 % Student-t interval (the table's <metric>_ci95_low/_ci95_high columns; no bar where a point
+has fewer than two seeds, docs/theory/statistics.md). Further varied keys give one line style
+each. Writes PNG and SVG into --out-dir. Exit code 4: matplotlib is missing.
 
   /usr/bin/python3 plot_sweep.py --stats DIR/sweep_stats.csv --x interface.strength_ratio --out-dir DIR
 """
@@ -38,26 +39,36 @@ def number(text):
 
 
 def series(rows, metric):
-    """mean, std, min, max of a metric per row (None where the table has no value)."""
-    out = []
-    for r in rows:
-        out.append(tuple(number(r.get(f"{metric}_{s}", "")) for s in ("mean", "std", "min", "max")))
-    return out
+    """mean, ci95_low, ci95_high of a metric per row (None where the table has no value)."""
+    return [tuple(number(r.get(f"{metric}_{s}", "")) for s in ("mean", "ci95_low", "ci95_high"))
+            for r in rows]
 
 
 def draw(ax, xs, stats, colour, marker, style, label):
+    """Means as markers (joined by `style`), 95 % intervals as bars where they are defined."""
     pts = [(x, s) for x, s in zip(xs, stats) if s[0] is not None]
     if not pts:
         return
-    x = [p[0] for p in pts]
-    mean = [p[1][0] for p in pts]
-    std = [p[1][1] or 0.0 for p in pts]
-    lo = [m - (p[1][2] if p[1][2] is not None else m) for m, p in zip(mean, pts)]
-    hi = [(p[1][3] if p[1][3] is not None else m) - m for m, p in zip(mean, pts)]
-    ax.fill_between(x, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)],
-                    color=colour, alpha=0.15, linewidth=0)
-    ax.errorbar(x, mean, yerr=[lo, hi], color=colour, marker=marker, linestyle=style, capsize=3,
-                label=label)
+    ax.plot([p[0] for p in pts], [p[1][0] for p in pts], color=colour, marker=marker,
+            linestyle=style, label=label)
+    bars = [(x, m, lo, hi) for x, (m, lo, hi) in pts if lo is not None and hi is not None]
+    if bars:
+        ax.errorbar([b[0] for b in bars], [b[1] for b in bars],
+                    yerr=[[b[1] - b[2] for b in bars], [b[3] - b[1] for b in bars]],
+                    color=colour, linestyle="none", capsize=3)
+
+
+def seeds_text(rows, metrics):
+    """What the markers and bars are, with the seed counts the table gives for `metrics`."""
+    ns = sorted({int(n) for r in rows for m in metrics
+                 if (n := number(r.get(f"{m}_n", ""))) is not None and n > 0})
+    if not ns:
+        return "no complete runs"
+    if ns[-1] < 2:
+        return "mean of 1 seed (no interval)"
+    seeds = f"{ns[0]} seeds" if len(ns) == 1 else f"{ns[0]}-{ns[-1]} seeds per point"
+    text = f"mean and 95 % CI over {seeds}"
+    return text + ("; no bar at n = 1" if ns[0] < 2 else "")
 
 
 def draw_bounds(ax, xs, rows, colour, label, value, show):
@@ -141,7 +152,9 @@ def main():
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8)
-    ax.set_title("Fig. 6a: strength and critical angle" + (f"\n{a.note}" if a.note else ""), fontsize=9)
+    ax.set_title("Fig. 6a: strength and critical angle ("
+                 + seeds_text(rows, ["strength_normalized", "critical_angle_deg"]) + ")"
+                 + (f"\n{a.note}" if a.note else ""), fontsize=9)
     save(fig, a.out_dir, "fig6a")
 
     # (b) fracture energy
@@ -158,7 +171,8 @@ def main():
     ax.set_ylim(bottom=0)
     ax.set_ylabel("fracture energy, normalized stress x deg")
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title("Fig. 6b: fracture energy (mean; bars min-max, band +-1 std over seeds)"
+    ax.set_title("Fig. 6b: fracture energy ("
+                 + seeds_text(rows, ["fracture_energy_normalized_deg"]) + ")"
                  + (f"\n{a.note}" if a.note else ""), fontsize=9)
     save(fig, a.out_dir, "fig6b")
 

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "study/statistics.hpp"
+
 namespace cermet::study {
 
 namespace {
@@ -174,21 +176,24 @@ std::string sweep_csv(const std::vector<Axis>& axes, const std::vector<json>& re
 }
 
 json statistics(const std::vector<double>& values) {
-  std::vector<double> v;
+  // One implementation of mean and spread: the sample of the statistics core, and its Student-t
+  // interval of the mean (docs/theory/statistics.md §1, §4). Undefined (n < 2): null cells.
+  const Sample s = sample_of(values);
+  const Interval ci = mean_interval(s);
+  const auto or_null = [&](double x) { return ci.defined ? json(x) : json(nullptr); };
+  json out = {{"n", s.n},
+              {"ci95_low", or_null(ci.low)},
+              {"ci95_high", or_null(ci.high)},
+              {"ci95_half", or_null(ci.half_width())}};
+  if (s.n == 0) return out;
+  double lo = INFINITY, hi = -INFINITY;
   for (double x : values)
-    if (std::isfinite(x)) v.push_back(x);
-  if (v.empty()) return {{"n", 0}};
-  double sum = 0;
-  for (double x : v) sum += x;
-  const double mean = sum / double(v.size());
-  double ss = 0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  const double stdev = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0;
-  return {{"mean", mean},
-          {"std", stdev},
-          {"min", *std::min_element(v.begin(), v.end())},
-          {"max", *std::max_element(v.begin(), v.end())},
-          {"n", v.size()}};
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  out["mean"] = s.mean;
+  out["std"] = s.std;
+  out["min"] = lo;
+  out["max"] = hi;
+  return out;
 }
 
 json point_statistics(const std::vector<Axis>& axes, std::size_t seeds_per_point,
@@ -231,19 +236,26 @@ json point_statistics(const std::vector<Axis>& axes, std::size_t seeds_per_point
   return rows;
 }
 
+namespace {
+/// Each metric's group of columns in sweep_stats.csv, in this order: the original five, then the
+/// 95 % interval of the mean (docs/theory/statistics.md §4).
+constexpr const char* kStatColumns[] = {"mean", "std",      "min",       "max",
+                                        "n",    "ci95_low", "ci95_high", "ci95_half"};
+}  // namespace
+
 std::string stats_csv(const std::vector<Axis>& axes, const json& stats) {
   std::ostringstream os;
   for (const auto& a : axes) os << a.key << ",";
   os << "runs,failed_runs";
   for (const auto& m : statistic_metrics())
-    for (const char* s : {"mean", "std", "min", "max", "n"}) os << "," << m << "_" << s;
+    for (const char* s : kStatColumns) os << "," << m << "_" << s;
   os << ",fracture_modes\n";
   for (const auto& row : stats) {
     for (const auto& a : axes) os << csv_cell(row["values"][a.key]) << ",";
     os << row["runs"].get<long>() << "," << row["failed_runs"].get<long>();
     for (const auto& m : statistic_metrics()) {
       const json& st = row["metrics"][m];
-      for (const char* s : {"mean", "std", "min", "max", "n"})
+      for (const char* s : kStatColumns)
         os << "," << (st.contains(s) ? csv_cell(st[s]) : std::string());
     }
     std::string modes;

@@ -1,7 +1,7 @@
 #pragma once
 // What a study keeps of each run, and the tables made of it: sweep.csv (one row per run),
-// sweep_stats.csv (mean and spread over the seeds of each point) and the paper's checks (issue 4,
-// "What must come out") evaluated on the table. Records are JSON so that ranks can send them to
+// sweep_stats.csv (mean, spread and 95 % interval of the mean over the seeds of each point) and
+// the paper's checks evaluated on the table. Records are JSON so that ranks can send them to
 // rank 0 as text and the serial and MPI sweeps write their tables from the same values.
 #include <string>
 #include <vector>
@@ -42,14 +42,18 @@ std::string csv_cell(const nlohmann::json& value);
 /// sweep.csv: index, the varied keys, seed, status, every result column, wall_time_s, run_dir.
 std::string sweep_csv(const std::vector<Axis>& axes, const std::vector<nlohmann::json>& records);
 
-/// Mean, sample standard deviation (0 for one value), min, max and count of the values that exist.
+/// Mean, sample standard deviation (0 for one value), min, max and count of the values that
+/// exist, and the 95 % Student-t interval of the mean: ci95_low, ci95_high, ci95_half (null for
+/// n < 2). From sample_of() and mean_interval() (docs/theory/statistics.md §1, §4).
 nlohmann::json statistics(const std::vector<double>& values);
 
 /// One row per point (combination of the varied values, in plan order) over its seeds.
 nlohmann::json point_statistics(const std::vector<Axis>& axes, std::size_t seeds_per_point,
                                 const std::vector<nlohmann::json>& records);
 
-/// sweep_stats.csv from point_statistics().
+/// sweep_stats.csv from point_statistics(): the varied keys, runs, failed_runs, then per metric
+/// <m>_mean, <m>_std, <m>_min, <m>_max, <m>_n, <m>_ci95_low, <m>_ci95_high, <m>_ci95_half (empty
+/// where undefined), then fracture_modes.
 std::string stats_csv(const std::vector<Axis>& axes, const nlohmann::json& stats);
 
 /// The seed paper's trends checked on the table, when the study varies interface.strength_ratio

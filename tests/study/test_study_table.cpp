@@ -2,8 +2,10 @@
 // checks; and the reuse rules (fingerprints without origins, complete summaries only).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "study/execute.hpp"
 #include "study/table.hpp"
@@ -82,6 +84,96 @@ TEST(StudyTable, StatisticsSkipMissingValues) {
   EXPECT_EQ(study::statistics({NAN})["n"].get<int>(), 0);
 }
 
+/// One cell of a sweep_stats.csv row by column name (the cells here hold no quoted commas).
+std::string stats_cell(const std::string& csv, std::size_t row, const std::string& column) {
+  std::istringstream in(csv);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    lines.push_back(cells);
+  }
+  const auto& head = lines.at(0);
+  const auto col = std::find(head.begin(), head.end(), column);
+  if (col == head.end()) ADD_FAILURE() << "no column " << column;
+  const std::size_t i = std::size_t(col - head.begin());
+  const auto& cells = lines.at(row + 1);
+  return i < cells.size() ? cells[i] : std::string("<missing>");
+}
+
+TEST(StudyTable, StatisticsCarryTheStudentTIntervalOfTheMean) {
+  // Values 1..5: mean 3, s = sqrt(2.5), t_{0.975,4} = 2.776445 (t table) -> half-width
+  // 2.776445 sqrt(2.5)/sqrt(5) = 1.96324. Tolerance 1e-5: the hand value is rounded to 5 decimals.
+  const json s = study::statistics({1.0, 2.0, 3.0, 4.0, 5.0});
+  EXPECT_NEAR(s["ci95_half"].get<double>(), 1.96324, 1e-5);
+  EXPECT_NEAR(s["ci95_low"].get<double>(), 3.0 - 1.96324, 1e-5);
+  EXPECT_NEAR(s["ci95_high"].get<double>(), 3.0 + 1.96324, 1e-5);
+  // One value (and none) gives no interval: null, not a zero-width interval.
+  for (const json& t : {study::statistics({4.0}), study::statistics({NAN})})
+    for (const char* k : {"ci95_low", "ci95_high", "ci95_half"})
+      EXPECT_TRUE(t.at(k).is_null()) << k << " " << t.dump();
+}
+
+TEST(StudyTable, StatsCsvCarriesTheIntervalsAfterEachMetricsCount) {
+  const std::vector<study::Axis> axes = {{"interface.strength_ratio", {"0.5", "1.0", "2.5"}}};
+  std::vector<json> recs;
+  std::size_t index = 0;
+  // Point 0.5: five seeds, strengths 1..5 (half-width 1.96324, t_{0.975,4} = 2.776445).
+  for (long seed = 1; seed <= 5; ++seed)
+    recs.push_back(
+        record(index++, {"0.5"}, seed, results(double(seed), 2.0 * double(seed), 3.0, 0.9)));
+  // Point 1.0: five seeds, two failed — the first of them with a strength of 100 in its summary,
+  // which must not count. n = 3, strengths 1, 2, 3: mean 2, s = 1, half-width
+  // t_{0.975,2}/sqrt(3) = 4.302653/sqrt(3) = 2.48414.
+  for (long seed = 1; seed <= 3; ++seed)
+    recs.push_back(record(index++, {"1.0"}, seed, results(double(seed), 1.0, 3.0, 0.9)));
+  recs.push_back(record(index++, {"1.0"}, 4, results(100.0, 1.0, 3.0, 0.9), "failed"));
+  recs.push_back(record(index++, {"1.0"}, 5, json::object(), "failed"));
+  // Point 2.5: one complete seed with no critical angle, four failed: no interval, empty cells.
+  recs.push_back(record(index++, {"2.5"}, 1, results(1.5, nullptr, 3.0, 0.1)));
+  for (long seed = 2; seed <= 5; ++seed)
+    recs.push_back(record(index++, {"2.5"}, seed, json::object(), "failed"));
+  const json st = study::point_statistics(axes, 5, recs);
+  ASSERT_EQ(st.size(), 3u);
+  const std::string csv = study::stats_csv(axes, st);
+
+  // Each metric's group: the original five columns, then the three interval columns.
+  EXPECT_NE(csv.find("strength_normalized_mean,strength_normalized_std,strength_normalized_min,"
+                     "strength_normalized_max,strength_normalized_n,strength_normalized_ci95_low,"
+                     "strength_normalized_ci95_high,strength_normalized_ci95_half,"
+                     "critical_angle_deg_mean,"),
+            std::string::npos)
+      << csv.substr(0, csv.find('\n'));
+  const auto num = [&](std::size_t row, const std::string& col) {
+    const std::string c = stats_cell(csv, row, col);
+    return c.empty() ? NAN : std::stod(c);
+  };
+  // Tolerance 1e-5: the hand values are rounded to 5 decimals (the CSV keeps 12 digits).
+  EXPECT_NEAR(num(0, "strength_normalized_ci95_half"), 1.96324, 1e-5);
+  EXPECT_NEAR(num(0, "strength_normalized_ci95_low"), 3.0 - 1.96324, 1e-5);
+  EXPECT_NEAR(num(0, "strength_normalized_ci95_high"), 3.0 + 1.96324, 1e-5);
+  EXPECT_NEAR(num(0, "critical_angle_deg_ci95_half"), 2.0 * 1.96324, 2e-5);  // twice the values
+  // Identical values: a zero-width interval, defined (n = 5).
+  EXPECT_EQ(stats_cell(csv, 0, "fracture_energy_normalized_deg_ci95_half"), "0");
+
+  EXPECT_EQ(stats_cell(csv, 1, "failed_runs"), "2");
+  EXPECT_EQ(stats_cell(csv, 1, "strength_normalized_n"), "3");
+  EXPECT_NEAR(num(1, "strength_normalized_mean"), 2.0, 1e-12);
+  EXPECT_NEAR(num(1, "strength_normalized_ci95_half"), 2.48414, 1e-5);
+  EXPECT_NEAR(st[1]["metrics"]["strength_normalized"]["ci95_high"].get<double>(), 2.0 + 2.48414,
+              1e-5);
+
+  EXPECT_EQ(stats_cell(csv, 2, "strength_normalized_n"), "1");
+  for (const char* c :
+       {"strength_normalized_ci95_low", "strength_normalized_ci95_high",
+        "strength_normalized_ci95_half", "critical_angle_deg_mean", "critical_angle_deg_ci95_half"})
+    EXPECT_EQ(stats_cell(csv, 2, c), "") << c;
+  EXPECT_EQ(stats_cell(csv, 2, "critical_angle_deg_n"), "0");
+  EXPECT_TRUE(st[2]["metrics"]["strength_normalized"]["ci95_half"].is_null());
+}
+
 TEST(StudyTable, PointsGroupTheirSeedsAndLeaveFailedRunsOut) {
   const std::vector<study::Axis> axes = {{"interface.kind", {"narrow", "wide"}}};
   const std::vector<json> recs = {
@@ -101,7 +193,8 @@ TEST(StudyTable, PointsGroupTheirSeedsAndLeaveFailedRunsOut) {
   EXPECT_DOUBLE_EQ(st[1]["metrics"]["specimen_failed"]["mean"].get<double>(), 1.0);
   const std::string csv = study::stats_csv(axes, st);
   EXPECT_EQ(csv.rfind("interface.kind,runs,failed_runs,strength_normalized_mean,", 0), 0u);
-  EXPECT_NE(csv.find("\nwide,2,1,1.5,0,1.5,1.5,1,"), std::string::npos) << csv;
+  // wide: one complete run — mean 1.5, std 0, min = max = 1.5, n = 1, and no interval.
+  EXPECT_NE(csv.find("\nwide,2,1,1.5,0,1.5,1.5,1,,,,"), std::string::npos) << csv;
 }
 
 TEST(StudyTable, PaperChecksOnTheInterfaceStrengthSweep) {
