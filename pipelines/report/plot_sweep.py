@@ -65,7 +65,7 @@ def seeds_text(rows, metrics):
     if not ns:
         return "no complete runs"
     if ns[-1] < 2:
-        return "mean of 1 seed (no interval)"
+        return "mean of 1 seed, no interval"
     seeds = f"{ns[0]} seeds" if len(ns) == 1 else f"{ns[0]}-{ns[-1]} seeds per point"
     text = f"mean and 95 % CI over {seeds}"
     return text + ("; no bar at n = 1" if ns[0] < 2 else "")

@@ -74,12 +74,17 @@ TEST(StudySweepCli, WritesOneRowPerRunEqualToTheRunsSummaries) {
     EXPECT_EQ(stats.at(i, "strength_normalized_mean"), csv.at(i, "strength_normalized"));
     EXPECT_EQ(stats.at(i, "strength_normalized_std"), "0");
     EXPECT_EQ(stats.at(i, "strength_normalized_n"), "1");
+    // One seed gives no interval of the mean (docs/theory/statistics.md §1): empty, not zero.
+    for (const char* c : {"strength_normalized_ci95_low", "strength_normalized_ci95_high",
+                          "strength_normalized_ci95_half"})
+      EXPECT_EQ(stats.at(i, c), "") << c;
   }
   const json summary = read_json(out / "summary.json");
   EXPECT_EQ(summary["status"], "complete");
   EXPECT_EQ(summary["command"], "sweep");
   ASSERT_EQ(summary["runs"].size(), 2u);
   EXPECT_EQ(summary["table"].size(), 2u);
+  EXPECT_TRUE(summary["table"][0]["metrics"]["strength_normalized"]["ci95_half"].is_null());
   EXPECT_TRUE(summary.contains("paper_checks"));
   if (summary["plots"]["made"].get<bool>()) {
     for (const char* f : {"fig6a.png", "fig6a.svg", "fig6b.png", "fig6b.svg"})
