@@ -1,5 +1,7 @@
 #include "study/rate.hpp"
 
+#include "study/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,30 +65,13 @@ json diagnostic_value(const json& record, const std::string& name) {
   return nullptr;
 }
 
-double student_t95(int dof) {
-  // Two-sided 95 % quantiles t_{0.975, dof}; beyond 30 the normal limit is within 2 %.
-  static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                             2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                             2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) return NAN;
-  return dof <= 30 ? t[dof - 1] : 1.960;
-}
-
 json seed_spread(const std::vector<double>& values) {
-  std::vector<double> v;
-  for (double x : values)
-    if (std::isfinite(x)) v.push_back(x);
-  if (v.size() < 2) return {{"n", v.size()}, {"std", nullptr}, {"ci95_half_width", nullptr}};
-  double mean = 0;
-  for (double x : v) mean += x;
-  mean /= double(v.size());
-  double ss = 0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  const double sd = std::sqrt(ss / double(v.size() - 1));
-  return {{"n", v.size()},
-          {"mean", mean},
-          {"std", sd},
-          {"ci95_half_width", student_t95(int(v.size()) - 1) * sd / std::sqrt(double(v.size()))}};
+  const Sample s = sample_of(values);
+  if (s.n < 2) return {{"n", s.n}, {"std", nullptr}, {"ci95_half_width", nullptr}};
+  return {{"n", s.n},
+          {"mean", s.mean},
+          {"std", s.std},
+          {"ci95_half_width", mean_interval(s).half_width()}};
 }
 
 json evaluate_rate(const std::vector<Axis>& axes, const std::vector<json>& records,

@@ -27,10 +27,7 @@ json record(double strength, json critical, double energy, const std::string& di
 }
 
 TEST(StudyRate, StudentQuantilesAndSpread) {
-  // Tabulated two-sided 95 % quantiles (any statistics handbook): t(1) = 12.706, t(4) = 2.776.
-  EXPECT_NEAR(study::student_t95(1), 12.706, 1e-3);
-  EXPECT_NEAR(study::student_t95(4), 2.776, 1e-3);
-  EXPECT_NEAR(study::student_t95(1000), 1.960, 1e-3);
+  // The t quantiles themselves are tested in test_study_statistics.cpp; t(2) = 4.303 (table).
   const json s = study::seed_spread({1.0, 2.0, 3.0});
   EXPECT_NEAR(s["std"].get<double>(), 1.0, 1e-12);  // sample std of 1, 2, 3
   EXPECT_NEAR(s["ci95_half_width"].get<double>(), 4.303 / std::sqrt(3.0), 1e-3);
