@@ -28,3 +28,10 @@ add_test(NAME study_mpi_sweep_equals_serial COMMAND test_study_mpi)
 set_tests_properties(study_mpi_sweep_equals_serial PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   LABELS "cli;study;mpi" TIMEOUT 240)
+
+# The paper-study driver end to end on a miniature study (tiny scene, 2 seeds, 8 runs): figures,
+# tables, claims, its intervals against a hand computation, its cost table, reuse, bad input.
+add_test(NAME paper_study_smoke
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_study.py
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/paper_study_smoke)
+set_tests_properties(paper_study_smoke PROPERTIES LABELS "cli;study" TIMEOUT 300)
