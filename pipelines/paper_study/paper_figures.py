@@ -165,9 +165,53 @@ def fig6(parts, tier_text, out):
     plt.close(fig)
 
 
-def angle_of(path):
-    m = re.search(r"alpha_([0-9.]+)_deg", os.path.basename(path))
-    return float(m.group(1)) if m else math.inf
+# Phase and pair-type codes of the snapshots (mixture/include/cermet/mixture/phase_map.hpp,
+# pair_strength.hpp).
+PHASE_COLOURS = {0: "#d9d9d9", 1: "#4d4d4d", 2: "#7f7f7f", 3: "#a6a6a6"}
+PAIR_TYPES = {0: ("binder", "#e41a1c"), 1: ("TiC", "#ff7f00"), 2: ("interface", "#377eb8"),
+              3: ("transition zone", "#984ea3")}
+
+
+def snapshot_angles(folder):
+    """[(group, bending angle in deg)] of a run's snapshots.h5, the angle interpolated in time
+    from series.csv (the snapshots carry their time only)."""
+    import h5py
+    rows = read_csv(os.path.join(folder, "series.csv"))
+    t = np.array([num(q["time_us"]) for q in rows])
+    alpha = np.array([num(q["bending_angle_deg"]) for q in rows])
+    out = []
+    with h5py.File(os.path.join(folder, "snapshots.h5"), "r") as f:
+        for g in sorted(f.keys()):
+            out.append((g, float(np.interp(f[g].attrs["time_s"] * 1e6, t, alpha))))
+    return out
+
+
+def draw_cracks(ax, folder, group, panel_width_in, half_width_um=30.0):
+    """The central part of one snapshot: automata by phase, broken pairs by type."""
+    import h5py
+    with h5py.File(os.path.join(folder, "snapshots.h5"), "r") as f:
+        g = f[group]
+        xy = g["position_m"][:, :2] * 1e6
+        phase = g["phase"][:]
+        cracks = g["crack_position_m"][:, :2] * 1e6
+        types = g["crack_pair_type"][:]
+    centre = 0.5 * (xy[:, 0].min() + xy[:, 0].max())
+    keep = np.abs(xy[:, 0] - centre) <= half_width_um
+    colours = np.array([PHASE_COLOURS.get(int(q), "#ffffff") for q in phase[keep]])
+    # Squares one automaton wide: the spacing from the area per automaton, in points.
+    span = np.ptp(xy[keep, 0]) * np.ptp(xy[keep, 1])
+    size_pt = panel_width_in * 72.0 / (2.0 * half_width_um) * math.sqrt(span / max(keep.sum(), 1))
+    ax.scatter(xy[keep, 0], xy[keep, 1], s=size_pt ** 2, c=colours, marker="s", linewidths=0)
+    ck = np.abs(cracks[:, 0] - centre) <= half_width_um if len(cracks) else np.zeros(0, bool)
+    for code, (name, colour) in PAIR_TYPES.items():
+        sel = ck & (types == code)
+        if sel.any():
+            ax.scatter(cracks[sel, 0], cracks[sel, 1], s=max(2.5, 0.6 * size_pt ** 2), c=colour,
+                       linewidths=0,
+                       label=f"broken {name}")
+    ax.set_xlim(centre - half_width_um, centre + half_width_um)
+    ax.set_aspect("equal")
+    ax.set_xticks([]), ax.set_yticks([])
 
 
 def fig7(parts, out):
@@ -181,24 +225,31 @@ def fig7(parts, out):
         if not runs:
             continue
         folder = os.path.join(fig6p.folder, runs[0]["run_dir"])
-        images = sorted(glob.glob(os.path.join(folder, "crack_alpha_*_deg.png")), key=angle_of)
-        if os.path.isfile(os.path.join(folder, "crack_final.png")):
-            images.append(os.path.join(folder, "crack_final.png"))
-        if not images:
+        if not os.path.isfile(os.path.join(folder, "snapshots.h5")):
             continue
-        fig, axes = plt.subplots(1, len(images), figsize=(2.6 * len(images), 1.35))
-        for ax, img in zip(np.atleast_1d(axes), images):
-            ax.imshow(plt.imread(img))
-            a = angle_of(img)
-            final = num(runs[0].get("final_angle_deg"))
-            ax.set_title(f"α = {a:g}°" if math.isfinite(a) else f"final, α = {final:.2f}°",
-                         fontsize=8)
-            ax.axis("off")
-        fig.suptitle(f"Fig. 7 — crack pattern, σ_t^bound = {ratio} σ_t^NiCr (seed 1, narrow)",
+        shots = [(g, a) for g, a in snapshot_angles(folder) if a > 0.05]
+        if len(shots) > 1 and shots[-1][1] - shots[-2][1] < 0.05:  # final state = last angle
+            shots.pop(-2)
+        if not shots:
+            continue
+        fig, axes = plt.subplots(1, len(shots), figsize=(2.9 * len(shots), 1.75))
+        for i, (ax, (g, a)) in enumerate(zip(np.atleast_1d(axes), shots)):
+            draw_cracks(ax, folder, g, 2.9 * 0.9)
+            ax.set_title(f"α = {a:.2f}°" + (" (end)" if i == len(shots) - 1 else ""), fontsize=8)
+        handles, labels = [], []
+        for ax in np.atleast_1d(axes):
+            for h, lab in zip(*ax.get_legend_handles_labels()):
+                if lab not in labels:
+                    handles.append(h), labels.append(lab)
+        if handles:
+            fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=7,
+                       markerscale=4, frameon=False)
+        fig.suptitle(f"Fig. 7 — fracture of the central part (|x − W/2| ≤ 30 µm), σ_t^bound = "
+                     f"{ratio} σ_t^NiCr, narrow interfaces, seed 1; TiC dark, NiCr light",
                      fontsize=9)
-        fig.tight_layout()
+        fig.tight_layout(rect=(0, 0.1, 1, 0.93))
         name = f"fig7_ratio{ratio}.png"
-        fig.savefig(os.path.join(out, name), dpi=150)
+        fig.savefig(os.path.join(out, name), dpi=170)
         plt.close(fig)
         made.append(name)
     return made
