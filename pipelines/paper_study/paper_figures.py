@@ -324,17 +324,20 @@ def load_curves(parts, out):
             grid = np.linspace(0.0, end, 300)
             ys = np.array([np.where(grid <= c[0].max(), np.interp(grid, c[0], c[1]), np.nan)
                            for c in curves])
-            have = np.sum(np.isfinite(ys), axis=0)
-            mean = np.where(have > 0, np.nanmean(np.where(np.isfinite(ys), ys, 0), axis=0) *
-                            len(curves) / np.maximum(have, 1), np.nan)
+            # Mean and min-max band while every seed's curve runs; past the first seed's end
+            # the seeds are drawn alone (a mean over fewer seeds would jump where one ends).
+            allin = np.all(np.isfinite(ys), axis=0)
             colour = f"C{i % 10}"
-            ax.plot(grid, mean, color=colour, lw=1.2, label=f"{part.label(p)} (n={len(curves)})")
+            ax.plot(grid[allin], ys[:, allin].mean(axis=0), color=colour, lw=1.3,
+                    label=f"{part.label(p)} (n={len(curves)})")
             if len(curves) > 1:
-                band = have >= 2
-                lo = np.where(band, np.nanmin(ys, axis=0), np.nan)
-                hi = np.where(band, np.nanmax(ys, axis=0), np.nan)
-                ax.fill_between(grid, lo, hi, color=colour, alpha=0.18, lw=0)
-        ax.set_title(f"part {part.name}: mean over seeds (line) and min-max band", fontsize=8)
+                ax.fill_between(grid[allin], ys[:, allin].min(axis=0), ys[:, allin].max(axis=0),
+                                color=colour, alpha=0.2, lw=0)
+            for y in ys:
+                tail = np.isfinite(y) & ~allin
+                ax.plot(grid[tail], y[tail], color=colour, lw=0.5, alpha=0.6)
+        ax.set_title(f"part {part.name}: mean over seeds and min-max band while all seeds run; "
+                     "then each seed alone (thin)", fontsize=8)
         ax.set_ylabel("σ / σ_t^NiCr")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, ncol=2)
