@@ -29,6 +29,7 @@
 #include "cermet/io/summary.hpp"
 #include "cermet/mca/run_scene.hpp"
 #include "cli/cli.hpp"
+#include "study/claims.hpp"
 #include "study/convergence.hpp"
 #include "study/execute.hpp"
 #include "study/mpi_session.hpp"
@@ -189,10 +190,14 @@ void print_stats(const std::vector<Axis>& axes, const json& stats, const json& c
                 cell("fracture_energy_normalized_deg").c_str(), cell("interface_share").c_str(),
                 modes.c_str());
   }
-  for (const auto& c : checks)
-    std::printf("check %-4s %s = %s (%s; paper: %s)\n", c["passed"].get<bool>() ? "ok" : "MISS",
-                c["check"].get<std::string>().c_str(), c["value"].dump().c_str(),
+  for (const auto& c : checks) {
+    std::string interval;
+    if (c.contains("interval") && c["interval"].is_array())
+      interval = " [" + c["interval"][0].dump() + ", " + c["interval"][1].dump() + "]";
+    std::printf("check %-14s %s = %s%s (%s; paper: %s)\n", c["verdict"].get<std::string>().c_str(),
+                c["check"].get<std::string>().c_str(), c["value"].dump().c_str(), interval.c_str(),
                 c["criterion"].get<std::string>().c_str(), c["paper"].get<std::string>().c_str());
+  }
   for (const auto& c : checks)
     if (c.contains("note"))
       std::printf("  note on '%s': %s\n", c["check"].get<std::string>().c_str(),
@@ -257,7 +262,7 @@ int sweep(const cli::CommonOptions& opts, const io::Parameters& base, const po::
   if (mpi.rank() != 0) return io::kExitOk;
 
   const json stats = study::point_statistics(axes, seeds.size(), records);
-  const json checks = study::paper_checks(axes, stats);
+  const json checks = study::paper_checks(axes, records);
   io::StagedOutput out(opts.out);
   io::write_text_atomically(out.file("sweep.csv"), study::sweep_csv(axes, records));
   io::write_text_atomically(out.file("sweep_stats.csv"), study::stats_csv(axes, stats));
@@ -577,6 +582,69 @@ int rate(const cli::CommonOptions& opts, const io::Parameters& base, const po::v
   return code;
 }
 
+/// --part NAME=DIR: a part's sweep folder, read from its sweep.csv.
+study::Parts parts_of(const po::variables_map& vm) {
+  study::Parts parts;
+  std::string names;
+  for (const auto& n : study::claim_part_names()) names += (names.empty() ? "" : ", ") + n;
+  const std::string accepted =
+      "NAME=DIR, NAME one of " + names + ", DIR a sweep folder with sweep.csv";
+  const auto bad = [&](const std::string& v, const std::string& what) {
+    return io::InputError(
+        io::input_message("command line", "--part", "'" + v + "': " + what, accepted));
+  };
+  const auto given = strings(vm, "part");
+  if (given.empty()) throw bad("", "no part given");
+  for (const auto& v : given) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos) throw bad(v, "no '='");
+    const std::string name = v.substr(0, eq);
+    const fs::path dir = v.substr(eq + 1);
+    const auto& known = study::claim_part_names();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw bad(v, "unknown part name");
+    if (parts.count(name)) throw bad(v, "part given twice");
+    if (!fs::is_directory(dir)) throw bad(v, "no such folder");
+    if (!fs::is_regular_file(dir / "sweep.csv")) throw bad(v, "no sweep.csv in the folder");
+    parts.emplace(name, study::RunTable::read(dir / "sweep.csv"));
+  }
+  return parts;
+}
+
+/// claims: the paper's claims checked one by one on the study's parts (study/claims.hpp).
+int claims(const cli::CommonOptions& opts, const po::variables_map& vm, const Context& ctx) {
+  const auto start = std::chrono::steady_clock::now();
+  reject_options(vm, "claims",
+                 {"vary", "seeds", "seed-list", "reuse-from", "sizes", "safety",
+                  "reference-summary", "speeds", "scene", "set"});
+  const study::Parts parts = parts_of(vm);
+  ctx.mpi->finalize();
+  if (ctx.mpi->rank() != 0) return io::kExitOk;
+  const json doc = study::evaluate_claims(parts);
+  io::StagedOutput out(opts.out);
+  io::write_text_atomically(out.file("claims.json"), doc.dump(2) + "\n");
+  io::write_text_atomically(out.file("claims.md"), study::claims_markdown(doc));
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json summary = io::summary_header(kProgram, wall, 1);
+  summary["command"] = "claims";
+  summary["parts"] = doc["parts"];
+  summary["missing_parts"] = doc["missing_parts"];
+  json verdicts = json::object();
+  for (const auto& c : doc["claims"]) verdicts[c["id"].get<std::string>()] = c["verdict"];
+  summary["verdicts"] = verdicts;
+  summary["files"] = {"claims.md", "claims.json"};
+  out.commit(summary);
+  for (const auto& c : doc["claims"])
+    std::printf("%-3s %-16s %s  (%s)\n", c["id"].get<std::string>().c_str(),
+                c["verdict"].get<std::string>().c_str(), c["ours"].get<std::string>().c_str(),
+                c["criterion"]["text"].get<std::string>().c_str());
+  std::fflush(stdout);
+  if (!ctx.quiet)
+    std::fprintf(stderr, "%s: wrote %s\n", kProgram, (opts.out / "claims.md").c_str());
+  return io::kExitOk;  // claims not reproduced are results, not errors
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -604,7 +672,12 @@ int main(int argc, char** argv) {
       "speed against the seed spread at the fastest (--spread-seeds), the kinetic-to-external-work "
       "ratio at the peak, the elastic load curve's linearity over 0.1-1 deg, and the fastest "
       "acceptable speed; rate.csv, elastic_linearity.csv, rate.png/.svg, summary.json. Under "
-      "mpirun the ranks share the runs and rank 0 writes the tables.";
+      "mpirun the ranks share the runs and rank 0 writes the tables. 'claims': the seed paper's "
+      "claims "
+      "checked one by one on the paper study's parts (--part NAME=DIR, each a sweep folder), each "
+      "quantity with its 95 % interval against a range fixed for the paper's words, verdict "
+      "reproduced / not reproduced / not resolved; claims.md, claims.json, summary.json (no scene; "
+      "exit 0 whatever the verdicts).";
   program.sample_runs =
       "  cermet-study sweep --scene data/scenes/study_interface_strength.ini \\\n"
       "      --vary interface.strength_ratio=0.5,0.7,1.0,1.3,1.6,2.0,2.5 --seeds 3 --out out/fig6\n"
@@ -618,12 +691,18 @@ int main(int argc, char** argv) {
       "      --safety 0.25,0.15 --tolerance 0.05 --out out/convergence\n"
       "  cermet-study rate --scene data/scenes/three_point_bending.ini --speeds 0.4,1,2,4 \\\n"
       "      --vary bending.start=quasi_static,rest --vary interface.strength_ratio=0.7,1.0,2.5 "
-      "--out out/rate\n";
+      "--out out/rate\n"
+      "  cermet-study claims --part fig6=out/paper-study/screening/fig6 \\\n"
+      "      --part fig8=out/paper-study/screening/fig8 --out out/claims\n";
   program.declare = mca::declare_scene_parameters;
   program.positional = "command";
+  // 'claims' reads the parts' tables, not a scene.
   program.needs_scene = true;
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "claims") == 0) program.needs_scene = false, program.echo = false;
   program.extra_options = [](po::options_description& d) {
-    d.add_options()("command", po::value<std::string>(), "sweep | convergence | rate (positional)")(
+    d.add_options()("command", po::value<std::string>(),
+                    "sweep | convergence | rate | claims (positional)")(
         "vary", po::value<std::vector<std::string>>()->composing(),
         "a varied scene key: --vary section.key=v1,v2,... (repeatable; the product is run)")(
         "seeds", po::value<int>(),
@@ -648,7 +727,10 @@ int main(int argc, char** argv) {
         "rate: mandrel speeds in m/s, e.g. 0.4,1,2,4 (the slowest is the reference)")(
         "spread-seeds", po::value<int>()->default_value(2),
         "rate: extra structure seeds run at the fastest speed for the seed spread")(
-        "no-elastic", "rate: skip the elastic load-linearity runs");
+        "no-elastic", "rate: skip the elastic load-linearity runs")(
+        "part", po::value<std::vector<std::string>>()->composing(),
+        "claims: a part of the paper study, NAME=DIR (DIR a sweep folder with sweep.csv; "
+        "repeatable; NAME fig6, wide_linear, wide_power, modified, fig8 or resolution)");
   };
   program.body = [&ctx](const cli::CommonOptions& opts, const io::Parameters& p,
                         const po::variables_map& vm) {
@@ -657,9 +739,10 @@ int main(int argc, char** argv) {
       if (command == "sweep") return sweep(opts, p, vm, ctx);
       if (command == "convergence") return convergence(opts, p, vm, ctx);
       if (command == "rate") return rate(opts, p, vm, ctx);
+      if (command == "claims") return claims(opts, vm, ctx);
       throw io::InputError(io::input_message("command line", "command",
                                              command.empty() ? "missing" : "'" + command + "'",
-                                             "sweep, convergence or rate"));
+                                             "sweep, convergence, rate or claims"));
     } catch (const io::InputError&) {
       // Every rank fails alike on bad input; rank 0 alone says so.
       if (ctx.mpi->rank() != 0) return io::kExitInputError;

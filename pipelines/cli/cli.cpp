@@ -83,7 +83,7 @@ int run_program(const Program& program, int argc, char** argv) {
       throw io::InputError(io::input_message("command line", "--scene", "no scene given",
                                              "a scene file, e.g. data/scenes/*.ini"));
     const io::Parameters params = io::Parameters::load(schema, opts.scene, opts.overrides);
-    if (!opts.quiet) echo_parameters(program.name, opts, params);
+    if (!opts.quiet && program.echo) echo_parameters(program.name, opts, params);
     return program.body(opts, params, vm);
   } catch (const io::InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", program.name.c_str(), e.what());

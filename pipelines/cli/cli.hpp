@@ -38,6 +38,7 @@ struct Program {
   /// Positional arguments' name (e.g. "command") or empty.
   std::string positional;
   bool needs_scene = false;  ///< --scene is required
+  bool echo = true;          ///< echo the resolved scene on stderr (off: a command reads no scene)
 };
 
 /// Parses, validates, echoes the resolved options (unless --quiet) and runs the body.

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "study/claims.hpp"
+
 namespace cermet::study {
 
 namespace {
@@ -13,11 +15,6 @@ namespace {
 using nlohmann::json;
 
 bool is_number(const json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
-
-double mean_of(const json& row, const std::string& metric) {
-  const json& m = row.at("metrics").at(metric);
-  return m.contains("mean") && is_number(m["mean"]) ? m["mean"].get<double>() : NAN;
-}
 
 }  // namespace
 
@@ -256,62 +253,58 @@ std::string stats_csv(const std::vector<Axis>& axes, const json& stats) {
 
 namespace {
 
-json check(const std::string& name, const json& value, const std::string& criterion, bool passed,
-           const std::string& paper) {
-  return {{"check", name},
-          {"value", value},
-          {"criterion", criterion},
-          {"passed", passed},
+/// A sweep-level check made of a claim (claims.hpp): the claim's value, interval and verdict, the
+/// fields the sweep's callers read (check, value, criterion, passed, paper), and its hints.
+json check_of_claim(const std::string& name, const json& claim, const std::string& paper) {
+  json c = {{"check", name},
+            {"value", claim["value"]},
+            {"interval", claim["interval"]},
+            {"criterion", claim["criterion"]["text"]},
+            {"verdict", claim["verdict"]},
+            {"passed", claim["verdict"] == "reproduced"},
+            {"claim", claim["id"]},
+            {"paper", paper}};
+  if (!claim["hint"].get<std::string>().empty()) c["note"] = claim["hint"];
+  return c;
+}
+
+/// A trend of the means alone (no interval): passed or not, said so.
+json means_check(const std::string& name, const json& value, const std::string& criterion,
+                 bool passed, const std::string& paper) {
+  return {{"check", name},          {"value", value},
+          {"criterion", criterion}, {"verdict", passed ? "reproduced" : "not reproduced"},
+          {"passed", passed},       {"basis", "means only, no interval"},
           {"paper", paper}};
 }
 
-/// Ratio checks over interface.strength_ratio: the lowest and highest ratio stand for the
-/// paper's 0.5 and 2.5.
-json strength_ratio_checks(const std::string& key, const json& stats) {
+const char* const kSweep = "sweep";
+
+/// The ratio claims C1-C3 (claims.hpp) over interface.strength_ratio, the lowest and highest
+/// ratio standing for the paper's 0.5 and 2.5; the rise and its steepest interval; C4 and C5.
+json strength_ratio_checks(const std::string& key, const Parts& parts) {
   json out = json::array();
-  std::vector<std::pair<double, const json*>> rows;
-  for (const auto& row : stats) {
-    const std::string text = row["values"][key].get<std::string>();
-    rows.emplace_back(std::stod(text), &row);
-  }
-  std::sort(rows.begin(), rows.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto rows = parts.at(kSweep).distinct_numbers(key);
   if (rows.size() < 2) return out;
-  const json& lo = *rows.front().second;
-  const json& hi = *rows.back().second;
+  const auto& [lo_ratio, lo] = rows.front();
+  const auto& [hi_ratio, hi] = rows.back();
   char range[64];
-  std::snprintf(range, sizeof range, "(%g)/(%g)", rows.back().first, rows.front().first);
-  const auto ratio = [&](const std::string& m) { return mean_of(hi, m) / mean_of(lo, m); };
-  const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  std::snprintf(range, sizeof range, "(%g)/(%g)", hi_ratio, lo_ratio);
+  const auto ratio_check = [&](const char* id, const std::string& name, const char* paper) {
+    RatioClaim c = paper_ratio_claim(id);
+    c.num_part = c.den_part = kSweep;
+    c.num_point = {{key, hi}};
+    c.den_point = {{key, lo}};
+    out.push_back(check_of_claim(name + range, evaluate_ratio_claim(c, parts), paper));
+  };
+  ratio_check("C1", "strength", "about 2");
+  ratio_check("C3", "fracture energy", "about 10");
+  ratio_check("C2", "critical angle", "about 10");
 
-  const double rs = ratio("strength_normalized");
-  out.push_back(check(std::string("strength") + range, num(rs), "between 1.5 and 3",
-                      rs >= 1.5 && rs <= 3.0, "about 2"));
-  const double re = ratio("fracture_energy_normalized_deg");
-  out.push_back(
-      check(std::string("fracture energy") + range, num(re), "at least 3", re >= 3.0, "about 10"));
-  if (mean_of(hi, "specimen_failed") < 1.0)
-    out.back()["note"] =
-        "lower bound: at the highest ratio the specimen had not failed by the angle limit, and "
-        "its energy is integrated up to that limit only";
-  // A specimen that has not failed by the angle limit has no critical angle yet: its final angle
-  // is a lower bound, and so is the ratio made with it.
-  double ra = ratio("critical_angle_deg");
-  const bool angle_bound = !std::isfinite(mean_of(hi, "critical_angle_deg")) &&
-                           std::isfinite(mean_of(lo, "critical_angle_deg"));
-  if (angle_bound) ra = mean_of(hi, "final_angle_deg") / mean_of(lo, "critical_angle_deg");
-  out.push_back(
-      check(std::string("critical angle") + range, num(ra), "at least 2", ra >= 2.0, "about 10"));
-  if (angle_bound)
-    out.back()["note"] =
-        "lower bound: no critical angle by the angle limit at the highest ratio (its final angle "
-        "is used)";
-
-  // Where no critical angle was reached by the angle limit, the final angle stands in as its
-  // lower bound (a rise stays a rise).
-  const auto value = [](const json& row, const std::string& m) {
-    const double v = mean_of(row, m);
-    return m == "critical_angle_deg" && !std::isfinite(v) ? mean_of(row, "final_angle_deg") : v;
+  // The means, an unreached critical angle standing in by the final angle (its lower bound: a
+  // rise stays a rise).
+  const auto value = [&](const std::string& text, const std::string& m) {
+    const Sample s = sample_at(parts, kSweep, {{key, text}}, m).sample;
+    return s.n > 0 ? s.mean : NAN;
   };
   for (const char* m :
        {"strength_normalized", "critical_angle_deg", "fracture_energy_normalized_deg"}) {
@@ -319,62 +312,72 @@ json strength_ratio_checks(const std::string& key, const json& stats) {
     bool rises = true;
     double steepest = -INFINITY, from = NAN, to = NAN;
     for (std::size_t i = 1; i < rows.size(); ++i) {
-      const double a = value(*rows[i - 1].second, m), b = value(*rows[i].second, m);
+      const double a = value(rows[i - 1].second, m), b = value(rows[i].second, m);
       if (!(b >= 0.95 * a)) rises = false;
       // Steepness as d(mean)/d(ratio) between neighbouring ratios.
       const double slope = (b - a) / (rows[i].first - rows[i - 1].first);
       if (slope > steepest) steepest = slope, from = rows[i - 1].first, to = rows[i].first;
     }
-    out.push_back(check(std::string(m) + " rises with the ratio", rises,
-                        "each point at least 0.95 x the previous one", rises, "monotonic rise"));
+    out.push_back(means_check(std::string(m) + " rises with the ratio", rises,
+                              "each point at least 0.95 x the previous one", rises,
+                              "monotonic rise"));
     const bool near_one = from <= 1.0 + 1e-9 && to >= 1.0 - 1e-9;
     char where[64];
     std::snprintf(where, sizeof where, "%g-%g", from, to);
-    out.push_back(check(std::string(m) + " steepest interval", where,
-                        "the interval of largest d(mean)/d(ratio) reaches ratio 1", near_one,
-                        "steepest change near 1"));
+    out.push_back(means_check(std::string(m) + " steepest interval", where,
+                              "the interval of largest d(mean)/d(ratio) reaches ratio 1", near_one,
+                              "steepest change near 1"));
   }
-  for (const auto& [r, row] : rows) {
-    const double share = mean_of(*row, "interface_share");
-    if (std::abs(r - 0.7) < 1e-9)
-      out.push_back(check("interface share of broken bonds at 0.7", share, "at least 0.5",
-                          share >= 0.5, "interfacial fracture"));
+  if (lo_ratio <= 0.7 + 1e-9 && hi_ratio >= 1.6 - 1e-9) {
+    const json c = evaluate_mode_change_claim(parts, kSweep, key);
+    json check = check_of_claim("fracture mode from interfacial to matrix", c,
+                                "change at or somewhat above ratio 1");
+    check["criterion"] = c["criterion"]["text"];
+    check["first_ratio_below_half"] = c["first_ratio_below_half"];
+    out.push_back(check);
+  }
+  for (const auto& [r, text] : rows)
     if (std::abs(r - 2.5) < 1e-9)
-      out.push_back(check("interface share of broken bonds at 2.5", share, "at most 0.25",
-                          share <= 0.25, "matrix fracture"));
-  }
+      out.push_back(check_of_claim("interface share of broken bonds at 2.5",
+                                   evaluate_intact_interface_claim(parts, kSweep, key, text),
+                                   "interfaces virtually intact"));
   return out;
 }
 
-json kind_checks(const std::string& key, const json& stats) {
+/// interface.kind narrow vs wide: C7's rule for energy, strength and critical angle, C8 for the
+/// hardening slope and C6 for the interface gradient.
+json kind_checks(const std::string& key, const Parts& parts) {
   json out = json::array();
-  const json *narrow = nullptr, *wide = nullptr;
-  for (const auto& row : stats) {
-    if (row["values"][key] == "narrow") narrow = &row;
-    if (row["values"][key] == "wide") wide = &row;
+  bool narrow = false, wide = false;
+  for (std::size_t r = 0; r < parts.at(kSweep).rows(); ++r) {
+    narrow |= parts.at(kSweep).cell(r, key) == "narrow";
+    wide |= parts.at(kSweep).cell(r, key) == "wide";
   }
   if (!narrow || !wide) return out;
-  const auto ratio = [&](const std::string& m) { return mean_of(*wide, m) / mean_of(*narrow, m); };
-  const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  const double e = ratio("fracture_energy_normalized_deg");
-  out.push_back(check("fracture energy wide/narrow", num(e), "above 1", e > 1.0, "higher"));
-  const double h = ratio("hardening_slope_per_deg");
-  out.push_back(check("hardening slope wide/narrow", num(h), "above 1", h > 1.0, "1.3-1.4"));
-  const double g = 1.0 / ratio("gradient_path_max_median_MPa_per_um");
-  out.push_back(check("interface stress-intensity gradient narrow/wide (median of path maxima)",
-                      num(g), "at least 1.5", g >= 1.5, "2-3"));
-  const double s = ratio("strength_normalized"), a = ratio("critical_angle_deg");
-  out.push_back(check("strength wide/narrow", num(s), "above 1", s > 1.0, "higher"));
-  out.push_back(check("critical angle wide/narrow", num(a), "above 1", a > 1.0, "higher"));
+  const auto put = [&](RatioClaim c, const std::string& name, const char* paper) {
+    const bool narrow_over_wide = c.id == "C6";
+    c.num_part = c.den_part = kSweep;
+    c.num_point = {{key, narrow_over_wide ? "narrow" : "wide"}};
+    c.den_point = {{key, narrow_over_wide ? "wide" : "narrow"}};
+    out.push_back(check_of_claim(name, evaluate_ratio_claim(c, parts), paper));
+  };
+  put(wide_over_narrow_claim("fracture_energy_normalized_deg"), "fracture energy wide/narrow",
+      "higher");
+  put(paper_ratio_claim("C8"), "hardening slope wide/narrow", "1.3-1.4");
+  put(paper_ratio_claim("C6"),
+      "interface stress-intensity gradient narrow/wide (median of path maxima)", "2-3");
+  put(wide_over_narrow_claim("strength_normalized"), "strength wide/narrow", "higher");
+  put(wide_over_narrow_claim("critical_angle_deg"), "critical angle wide/narrow", "higher");
   return out;
 }
 
 }  // namespace
 
-json paper_checks(const std::vector<Axis>& axes, const json& stats) {
+json paper_checks(const std::vector<Axis>& axes, const std::vector<json>& records) {
   if (axes.size() != 1) return json::array();
-  if (axes[0].key == "interface.strength_ratio") return strength_ratio_checks(axes[0].key, stats);
-  if (axes[0].key == "interface.kind") return kind_checks(axes[0].key, stats);
+  const Parts parts = {{kSweep, RunTable::of_records(axes, records)}};
+  if (axes[0].key == "interface.strength_ratio") return strength_ratio_checks(axes[0].key, parts);
+  if (axes[0].key == "interface.kind") return kind_checks(axes[0].key, parts);
   return json::array();
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // What a study keeps of each run, and the tables made of it: sweep.csv (one row per run),
-// sweep_stats.csv (mean and spread over the seeds of each point) and the paper's checks (issue 4,
-// "What must come out") evaluated on the table. Records are JSON so that ranks can send them to
-// rank 0 as text and the serial and MPI sweeps write their tables from the same values.
+// sweep_stats.csv (mean and spread over the seeds of each point) and the paper's checks evaluated
+// on the table. Records are JSON so that ranks can send them to rank 0 as text and the serial and
+// MPI sweeps write their tables from the same values.
 #include <string>
 #include <vector>
 
@@ -52,9 +52,14 @@ nlohmann::json point_statistics(const std::vector<Axis>& axes, std::size_t seeds
 /// sweep_stats.csv from point_statistics().
 std::string stats_csv(const std::vector<Axis>& axes, const nlohmann::json& stats);
 
-/// The seed paper's trends checked on the table, when the study varies interface.strength_ratio
-/// or interface.kind alone (issue 4); otherwise an empty array. Each check gives its value, the
-/// criterion and whether it holds — reported, never tuned for.
-nlohmann::json paper_checks(const std::vector<Axis>& axes, const nlohmann::json& stats);
+/// The seed paper's trends checked on the sweep's runs, when it varies interface.strength_ratio
+/// or interface.kind alone; otherwise an empty array. The checks a claim shares (strength, angle
+/// and energy ratios, the fracture mode, the interface gradient, the hardening slope) are that
+/// claim judged by claims.hpp on the sweep's table (the lowest and highest ratio standing for
+/// 0.5 and 2.5): value, 95 % interval, criterion, verdict, `passed` (= verdict reproduced), and a
+/// `note` with the claim's hints. The trends of the means alone say `basis`. Reported, never tuned
+/// for.
+nlohmann::json paper_checks(const std::vector<Axis>& axes,
+                            const std::vector<nlohmann::json>& records);
 
 }  // namespace cermet::study
