@@ -71,6 +71,18 @@ std::string joined(const std::vector<std::string>& parts, const std::string& sep
   return s;
 }
 
+/// The pieces of a hint joined by joined().
+std::vector<std::string> split_hints(const std::string& hint) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < hint.size()) {
+    const std::size_t end = std::min(hint.find("; ", start), hint.size());
+    out.push_back(hint.substr(start, end - start));
+    start = end + 2;
+  }
+  return out;
+}
+
 /// Why an interval gave the verdict it gave against [low, high] (statistics.md §3).
 void interval_hints(Judgement& j, double low, double high) {
   if (!j.interval.defined) return;
@@ -262,21 +274,30 @@ json c7_claim(const Parts& parts) {
       "(wide_linear) / over the narrow interface (fig6), log-delta 95 % interval; unfailed "
       "specimens give lower bounds");
   std::vector<Verdict> vs;
-  std::vector<std::string> hints, ours;
+  std::vector<std::string> ours;
+  std::vector<std::vector<std::string>> pieces;  // each metric's hints
   c["sub_results"] = json::array();
   for (const auto& [metric, name] : three_metrics()) {
     json s = sub_result(wide_spec(metric, "0.7", "0.8"), parts);
     s["name"] = name;
     vs.push_back(verdict_of(s));
-    if (!s["hint"].get<std::string>().empty())
-      hints.push_back(std::string(name) + ": " + s["hint"].get<std::string>());
+    pieces.push_back(split_hints(s["hint"].get<std::string>()));
     ours.push_back(std::string(name) + " " + s["ours"].get<std::string>());
     c["sub_results"].push_back(s);
   }
-  // Missing parts say so once, not per metric.
-  std::vector<std::string> unique;
-  for (const auto& h : hints)
-    if (std::find(unique.begin(), unique.end(), h) == unique.end()) unique.push_back(h);
+  // A hint all three metrics share (a missing part) is said once; the others name their metric.
+  std::vector<std::string> hints;
+  const auto add = [&](const std::string& h) {
+    if (std::find(hints.begin(), hints.end(), h) == hints.end()) hints.push_back(h);
+  };
+  for (std::size_t m = 0; m < pieces.size(); ++m)
+    for (const auto& h : pieces[m]) {
+      const bool shared = std::all_of(pieces.begin(), pieces.end(), [&](const auto& p) {
+        return std::find(p.begin(), p.end(), h) != p.end();
+      });
+      add(shared ? h : std::string(three_metrics()[m].second) + ": " + h);
+    }
+  const std::vector<std::string>& unique = hints;
   const Verdict v = all_of(vs);
   c["value"] = nullptr;
   c["interval"] = nullptr;
@@ -868,13 +889,14 @@ std::string claims_markdown(const json& doc) {
     }
     os << " |\n";
   }
+  // What is missing, said once under the table (the cells' other hints stay in claims.json).
   std::vector<std::string> notes;
   for (const auto& r : doc["informational"]["wide_zones"])
-    for (const auto& [metric, name] : three_metrics()) {
-      const std::string h = r[metric]["hint"];
-      if (h.rfind("part ", 0) == 0 && std::find(notes.begin(), notes.end(), h) == notes.end())
-        notes.push_back(h);
-    }
+    for (const auto& [metric, name] : three_metrics())
+      for (const auto& h : split_hints(r[metric]["hint"].get<std::string>()))
+        if ((h.rfind("part ", 0) == 0 || h.rfind("no complete run", 0) == 0) &&
+            std::find(notes.begin(), notes.end(), h) == notes.end())
+          notes.push_back(h);
   if (!notes.empty()) os << "\n" << joined(notes) << ".\n";
 
   const json& res = doc["informational"]["resolution"];

@@ -264,6 +264,7 @@ json check_of_claim(const std::string& name, const json& claim, const std::strin
             {"passed", claim["verdict"] == "reproduced"},
             {"claim", claim["id"]},
             {"paper", paper}};
+  if (claim.contains("bound")) c["bound"] = claim["bound"];
   if (!claim["hint"].get<std::string>().empty()) c["note"] = claim["hint"];
   return c;
 }

@@ -1,8 +1,9 @@
-# cermet-study: plans, tables, reuse and the convergence choice (unit, synthetic data); sweep and
-# convergence end to end on the tiny scene; the MPI sweep against the serial one.
+# cermet-study: plans, tables, reuse, the convergence choice and the paper's claims (unit, synthetic
+# data); sweep, convergence and claims end to end on the tiny scene or synthetic tables; the MPI
+# sweep against the serial one.
 cermet_add_gtest(test_study_unit
   SOURCES test_study_plan.cpp test_study_table.cpp test_study_convergence.cpp test_study_rate.cpp
-          test_study_statistics.cpp
+          test_study_statistics.cpp test_study_claims.cpp
   LIBS cermet_study
   LABELS unit study)
 

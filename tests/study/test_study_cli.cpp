@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -175,6 +176,46 @@ TEST(StudySweepCli, ABadVaryKeyExitsWith2NamingItAndWritesNothing) {
     EXPECT_EQ(e.exit_code, 2) << args;
     EXPECT_EQ(e.stderr_lines.size(), 1u) << args << ": " << joined(e.stderr_lines);
     EXPECT_TRUE(empty_or_absent(out)) << args;
+  }
+}
+
+TEST(StudyClaimsCli, JudgesThePartsAndExitsZeroWhateverTheVerdicts) {
+  // A synthetic fig6 folder (no runs needed: claims reads sweep.csv alone). Strength 0.6 and 2.4
+  // at three seeds (ratio 4, above C1's [1.5, 3]): a claim not reproduced is a result, exit 0.
+  const fs::path part = scratch("study_claims_fig6"), out = scratch("study_claims_out");
+  fs::create_directories(part);
+  {
+    std::ofstream csv(part / "sweep.csv");
+    csv << "index,interface.strength_ratio,seed,status,strength_normalized\n";
+    for (int i = 0; i < 6; ++i)
+      csv << i << "," << (i < 3 ? "0.5" : "2.5") << "," << i % 3 + 1 << ",complete,"
+          << (i < 3 ? 0.6 : 2.4) * (1.0 + 0.02 * (i % 3 - 1)) << "\n";
+  }
+  const auto r =
+      run(kBin, "claims --part fig6=" + part.string() + " --out " + out.string(), "study_claims");
+  ASSERT_EQ(r.exit_code, 0) << joined(r.stderr_lines);
+  const json doc = read_json(out / "claims.json");
+  ASSERT_EQ(doc["claims"].size(), 9u);
+  EXPECT_EQ(doc["claims"][0]["id"], "C1");
+  EXPECT_EQ(doc["claims"][0]["verdict"], "not reproduced");
+  EXPECT_NEAR(doc["claims"][0]["value"].get<double>(), 4.0, 1e-9);  // 2.4 / 0.6, 12 digits in CSV
+  EXPECT_EQ(doc["claims"][5]["hint"], "part fig8 missing");
+  EXPECT_NE(read_file(out / "claims.md").find("| C1 "), std::string::npos);
+  EXPECT_EQ(read_json(out / "summary.json")["verdicts"]["C1"], "not reproduced");
+}
+
+TEST(StudyClaimsCli, ABadPartExitsWith2NamingTheOption) {
+  const fs::path empty = scratch("study_claims_empty"), out = scratch("study_claims_bad");
+  fs::create_directories(empty);
+  // No '=', an unknown name, a missing folder, a folder without sweep.csv, no --part at all.
+  for (const std::string& part : {std::string("--part fig6"), "--part fig7=" + empty.string(),
+                                  "--part fig6=" + (empty / "absent").string(),
+                                  "--part fig6=" + empty.string(), std::string("")}) {
+    const auto r = run(kBin, "claims " + part + " --out " + out.string(), "study_claims_bad");
+    EXPECT_EQ(r.exit_code, 2) << part;
+    ASSERT_EQ(r.stderr_lines.size(), 1u) << part << ": " << joined(r.stderr_lines);
+    EXPECT_NE(r.stderr_lines[0].find("--part"), std::string::npos) << r.stderr_lines[0];
+    EXPECT_TRUE(empty_or_absent(out)) << part;
   }
 }
 

@@ -104,42 +104,116 @@ TEST(StudyTable, PointsGroupTheirSeedsAndLeaveFailedRunsOut) {
   EXPECT_NE(csv.find("\nwide,2,1,1.5,0,1.5,1.5,1,"), std::string::npos) << csv;
 }
 
+/// Three seeds of a point: `r` with every number scaled by 0.98, 1 and 1.02 (mean unchanged,
+/// coefficient of variation 0.02 in every metric).
+std::vector<json> three_seeds(std::size_t& index, const std::string& value, double strength,
+                              double angle, double energy, double share) {
+  std::vector<json> out;
+  for (long seed = 1; seed <= 3; ++seed) {
+    const double f = 1.0 + 0.02 * double(seed - 2);
+    out.push_back(
+        record(index++, {value}, seed, results(strength * f, angle * f, energy * f, share * f)));
+  }
+  return out;
+}
+
 TEST(StudyTable, PaperChecksOnTheInterfaceStrengthSweep) {
   const std::vector<study::Axis> axes = {
       {"interface.strength_ratio", {"0.5", "0.7", "1.0", "2.5"}}};
-  // Strength x2, energy x10, angle x8; interfacial at 0.7, matrix at 2.5; steepest near 1.
-  const std::vector<json> recs = {record(0, {"0.5"}, 1, results(0.6, 0.5, 1.0, 0.9)),
-                                  record(1, {"0.7"}, 1, results(0.65, 0.6, 1.2, 0.8)),
-                                  record(2, {"1.0"}, 1, results(1.0, 3.0, 6.0, 0.4)),
-                                  record(3, {"2.5"}, 1, results(1.2, 4.0, 10.0, 0.1))};
-  const json checks = study::paper_checks(axes, study::point_statistics(axes, 1, recs));
-  ASSERT_FALSE(checks.empty());
-  for (const auto& c : checks) EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
+  // Strength x2, energy x10, angle x8; interfacial at 0.5 and 0.7, matrix at 2.5 (share 0.05);
+  // steepest near 1. Three seeds at cv 0.02: the ratio intervals are ratio x exp(-+0.045)
+  // (t_{0.975,4} sqrt(2 0.02^2 / 3)), e.g. strength [1.91, 2.09], inside every range, and the
+  // share intervals are +-0.05 x the mean (t_{0.975,2} 0.02 / sqrt 3): every check reproduced.
+  std::vector<json> recs;
+  std::size_t i = 0;
+  for (const auto& v :
+       {three_seeds(i, "0.5", 0.6, 0.5, 1.0, 0.9), three_seeds(i, "0.7", 0.65, 0.6, 1.2, 0.8),
+        three_seeds(i, "1.0", 1.0, 3.0, 6.0, 0.4), three_seeds(i, "2.5", 1.2, 4.0, 10.0, 0.05)})
+    recs.insert(recs.end(), v.begin(), v.end());
+  const json checks = study::paper_checks(axes, recs);
+  // 3 ratios, 3 rises, 3 steepest intervals, the mode change and the share at 2.5.
+  ASSERT_EQ(checks.size(), 11u) << checks.dump(1);
+  for (const auto& c : checks) {
+    EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
+    EXPECT_EQ(c["verdict"], "reproduced") << c.dump();
+  }
+  EXPECT_EQ(checks[0]["check"], "strength(2.5)/(0.5)");
+  EXPECT_NEAR(checks[0]["value"].get<double>(), 2.0, 1e-12);  // mean 1.2 / mean 0.6
+  EXPECT_NEAR(checks[0]["interval"][0].get<double>(), 2.0 * std::exp(-0.0453391), 1e-5);
+
   // A strength that falls by more than the 5 % allowance breaks the rise.
-  const std::vector<json> bad = {record(0, {"0.5"}, 1, results(0.6, 0.5, 1.0, 0.9)),
-                                 record(1, {"0.7"}, 1, results(0.5, 0.6, 1.2, 0.8)),
-                                 record(2, {"1.0"}, 1, results(1.0, 3.0, 6.0, 0.4)),
-                                 record(3, {"2.5"}, 1, results(1.2, 4.0, 10.0, 0.1))};
+  std::vector<json> bad;
+  i = 0;
+  for (const auto& v :
+       {three_seeds(i, "0.5", 0.6, 0.5, 1.0, 0.9), three_seeds(i, "0.7", 0.5, 0.6, 1.2, 0.8),
+        three_seeds(i, "1.0", 1.0, 3.0, 6.0, 0.4), three_seeds(i, "2.5", 1.2, 4.0, 10.0, 0.05)})
+    bad.insert(bad.end(), v.begin(), v.end());
   bool rise_missed = false;
-  for (const auto& c : study::paper_checks(axes, study::point_statistics(axes, 1, bad)))
+  for (const auto& c : study::paper_checks(axes, bad))
     if (c["check"] == "strength_normalized rises with the ratio")
-      rise_missed = !c["passed"].get<bool>();
+      rise_missed = !c["passed"].get<bool>() && c["verdict"] == "not reproduced";
   EXPECT_TRUE(rise_missed);
+}
+
+TEST(StudyTable, PaperChecksOfOneSeedAreNotResolved) {
+  // One seed per point gives no interval (statistics.md §1): the strength ratio's value is still
+  // the ratio of the two runs, 1.2 / 0.6 = 2, but its verdict is "not resolved", not a pass.
+  const std::vector<study::Axis> axes = {{"interface.strength_ratio", {"0.5", "2.5"}}};
+  const std::vector<json> recs = {record(0, {"0.5"}, 1, results(0.6, 0.5, 1.0, 0.9)),
+                                  record(1, {"2.5"}, 1, results(1.2, 4.0, 10.0, 0.05))};
+  const json checks = study::paper_checks(axes, recs);
+  ASSERT_EQ(checks[0]["check"], "strength(2.5)/(0.5)");
+  EXPECT_NEAR(checks[0]["value"].get<double>(), 2.0, 1e-12);
+  EXPECT_EQ(checks[0]["verdict"], "not resolved");
+  EXPECT_FALSE(checks[0]["passed"].get<bool>());
+  EXPECT_NE(checks[0]["note"].get<std::string>().find("n = 1"), std::string::npos);
 }
 
 TEST(StudyTable, AnUnreachedCriticalAngleIsALowerBound) {
   const std::vector<study::Axis> axes = {{"interface.strength_ratio", {"0.5", "2.5"}}};
   const std::vector<json> recs = {record(0, {"0.5"}, 1, results(0.6, 1.0, 1.0, 0.9)),
                                   record(1, {"2.5"}, 1, results(1.2, nullptr, 10.0, 0.1, false))};
-  for (const auto& c : study::paper_checks(axes, study::point_statistics(axes, 1, recs))) {
+  int seen = 0;
+  for (const auto& c : study::paper_checks(axes, recs)) {
     if (c["check"] == "critical angle(2.5)/(0.5)") {
       EXPECT_DOUBLE_EQ(c["value"].get<double>(), 12.0);  // final angle / angle at 0.5
-      EXPECT_TRUE(c.contains("note"));
+      EXPECT_EQ(c["bound"], "lower");
+      EXPECT_NE(c["note"].get<std::string>().find("had not failed"), std::string::npos);
+      ++seen;
     }
     if (c["check"] == "fracture energy(2.5)/(0.5)") {
-      EXPECT_TRUE(c.contains("note"));
+      EXPECT_EQ(c["bound"], "lower");  // integrated only up to the angle limit
+      ++seen;
     }
   }
+  EXPECT_EQ(seen, 2);
+}
+
+TEST(StudyTable, KindChecksJudgeTheWideZoneClaims) {
+  // Narrow vs wide, three seeds each at cv 0.02 (ratio intervals ratio x exp(-+0.045)): energy,
+  // strength and angle x1.5 (above 1: reproduced), hardening slope x1.35 ([1.29, 1.41] inside
+  // [1.25, 1.45]) and gradient narrow/wide 2.5 ([2.39, 2.62] inside [2, 3]).
+  const std::vector<study::Axis> axes = {{"interface.kind", {"narrow", "wide"}}};
+  std::vector<json> recs;
+  std::size_t index = 0;
+  for (const char* kind : {"narrow", "wide"})
+    for (long seed = 1; seed <= 3; ++seed) {
+      const double f = 1.0 + 0.02 * double(seed - 2), w = kind[0] == 'w' ? 1.5 : 1.0;
+      json r = results(w * f, 2.0 * w * f, 3.0 * w * f, 0.5);
+      r["hardening_slope_per_deg"] = (kind[0] == 'w' ? 1.35 : 1.0) * 0.2 * f;
+      r["comparison_state"] = {
+          {"broken_bonds", 0},
+          {"interface_gradient",
+           {{"path_max_MPa_per_um", {{"median", (kind[0] == 'w' ? 100.0 : 250.0) * f}}}}}};
+      recs.push_back(record(index++, {kind}, seed, r));
+    }
+  const json checks = study::paper_checks(axes, recs);
+  ASSERT_EQ(checks.size(), 5u);
+  EXPECT_EQ(checks[0]["check"], "fracture energy wide/narrow");
+  for (const auto& c : checks) EXPECT_EQ(c["verdict"], "reproduced") << c.dump();
+  EXPECT_NEAR(checks[1]["value"].get<double>(), 1.35, 1e-12);
+  EXPECT_NEAR(checks[2]["value"].get<double>(), 2.5, 1e-12);
+  EXPECT_EQ(checks[2]["claim"], "C6");
 }
 
 TEST(StudyReuse, FingerprintsIgnoreWhereValuesCameFrom) {
