@@ -636,7 +636,7 @@ int claims(const cli::CommonOptions& opts, const po::variables_map& vm, const Co
   summary["files"] = {"claims.md", "claims.json"};
   out.commit(summary);
   for (const auto& c : doc["claims"])
-    std::printf("%-3s %-16s %s  (%s)\n", c["id"].get<std::string>().c_str(),
+    std::printf("%-3s %-21s %s  (%s)\n", c["id"].get<std::string>().c_str(),
                 c["verdict"].get<std::string>().c_str(), c["ours"].get<std::string>().c_str(),
                 c["criterion"]["text"].get<std::string>().c_str());
   std::fflush(stdout);

@@ -851,7 +851,7 @@ std::string claims_markdown(const json& doc) {
           ci += " [" + fmt(r["interval"][0].get<double>()) + ", " +
                 fmt(r["interval"][1].get<double>()) + "]";
         ci += " (n = " + std::to_string(r["n"].get<long>()) + ")";
-        os << "| " << fmt(r["ratio"].get<double>()) << " | " << ci << " | "
+        os << "| " << r["point"].begin().value().get<std::string>() << " | " << ci << " | "
            << r["side"].get<std::string>() << " | " << r.value("verdict", "-") << " |\n";
       }
     }
