@@ -373,6 +373,15 @@ def hardening(parts, out):
     return True
 
 
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def relative(text):
+    """Paths inside the repository as written from its root (the README is committed)."""
+    return os.path.normpath(text).replace(SOURCE + os.sep, "") if os.path.exists(text) else \
+        text.replace(SOURCE + os.sep, "")
+
+
 def part_cost(part, log_entry):
     complete = [r for r in part.runs if r.get("status") == "complete"]
     steps = sum(num(r.get("steps")) * num(r.get("automata")) for r in complete
@@ -409,10 +418,10 @@ def readme(parts, tier, tier_name, log, figures, out, study_path):
              f"cmake --build build --target paper-study    # CERMET_PAPER_TIER={tier_name}",
              f"# or: pipelines/paper_study/run_paper_study.py --tier {tier_name} --ranks 2",
              "```", "",
-             f"Study definition: `{os.path.relpath(study_path, os.path.dirname(os.path.dirname(out)) + '/..')}`; "
+             f"Study definition: `{relative(study_path)}`; "
              "statistics: `docs/theory/statistics.md`; claims: `docs/theory/paper-claims.md`.", "",
              "## Cost of every part", "",
-             "| part | runs (complete) | seeds | automaton-steps | run time (core-s) | part wall (s) | ranks |",
+             "| part | runs (complete) | seeds | automaton-steps | run time (core-s) | part wall, all invocations (s) | ranks |",
              "|---|---|---|---|---|---|---|"]
     for n, c in costs.items():
         pw = f"{c['part_wall_time_s']:.0f}" if c["part_wall_time_s"] else "–"
@@ -422,7 +431,7 @@ def readme(parts, tier, tier_name, log, figures, out, study_path):
     lines += [f"| **all** | {sum(c['runs'] for c in costs.values())} | | {total_steps:.3g} | "
               f"{total_run:.0f} ({total_run / 3600:.2f} core-h) | {total_part:.0f} | |", "",
               "Commands of the parts:", "", "```sh"]
-    lines += [c["command"] for c in costs.values() if c["command"]]
+    lines += [relative(c["command"]) for c in costs.values() if c["command"]]
     lines += ["```", "", "## Figures and tables", ""]
     lines += [f"- `{f}`" for f in figures]
     lines += [f"- `{n}_runs.csv`, `{n}_stats.csv`: every run, and mean/std/95 % CI per point"

@@ -71,7 +71,7 @@ def part_plan(name, part, tier, tier_name, scene_dir):
         fail(2, f"{where}: seeds '{seeds}' is not an integer (tier {tier_name})")
     if not 1 <= seeds <= 100:
         fail(2, f"{where}: seeds {seeds} outside [1, 100]")
-    scene = os.path.join(scene_dir, part.get("scene", "bending.ini"))
+    scene = os.path.normpath(os.path.join(scene_dir, part.get("scene", "bending.ini")))
     sets = split_list(tier.get("set")) + split_list(part.get("set"))
     varies = [substitute(v, tier, where) for v in split_list(part.get("vary"))]
     if not varies:
@@ -147,7 +147,10 @@ def main():
                 print(f"== part {name}: {plan['describe']}", file=sys.stderr)
             t0 = time.time()
             rc = subprocess.run(cmd).returncode
-            entry.update({"exit_code": rc, "wall_time_s": time.time() - t0,
+            # Wall time over every invocation: a resumed part adds its new share (a rerun that
+            # only reuses runs adds seconds).
+            took = time.time() - t0 + log.get(name, {}).get("wall_time_s", 0.0)
+            entry.update({"exit_code": rc, "wall_time_s": took,
                           "finished_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
             if rc != 0:
                 failed.append(f"{name} (exit {rc})")
@@ -159,10 +162,17 @@ def main():
 
     present = [p for p in plans if os.path.isfile(os.path.join(runs, p, "sweep.csv"))]
     os.makedirs(a.results, exist_ok=True)
-    claims_cmd = [study_bin, "claims", "--out", a.results]
+    # Part folders as seen from the repository root when they lie inside it: claims.md names them.
+    def shown(path):
+        path = os.path.abspath(path)
+        return os.path.relpath(path, SOURCE) if path.startswith(SOURCE + os.sep) else path
+
+    claims_cmd = [study_bin, "claims", "--out", os.path.abspath(a.results)]
     for p in present:
-        claims_cmd += ["--part", f"{p}={os.path.join(runs, p)}"]
-    if subprocess.run(claims_cmd).returncode != 0:
+        claims_cmd += ["--part", f"{p}={shown(os.path.join(runs, p))}"]
+    if a.quiet:
+        claims_cmd.append("--quiet")
+    if subprocess.run(claims_cmd, cwd=SOURCE).returncode != 0:
         failed.append("claims")
     fig_cmd = ["/usr/bin/python3", os.path.join(HERE, "paper_figures.py"), "--runs", runs,
                "--results", a.results, "--study", a.study, "--tier", a.tier,

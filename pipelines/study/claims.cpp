@@ -584,11 +584,13 @@ Judgement judge_ratio(const PointSample& a, const PointSample& b, double low, do
       j.hints.push_back(std::string("the ") + j.bound + " bound already lies " +
                         (lower ? "above " + fmt(high) : "below " + fmt(low)));
     } else if (base == Verdict::reproduced) {
-      j.verdict = Verdict::reproduced;
+      // A bound inside the range shows one side of the claim only: reproduced when the range is
+      // open on the other side, otherwise not resolved (docs/theory/paper-claims.md §2).
       const double untested = lower ? high : low;
+      j.verdict = std::isfinite(untested) ? Verdict::not_resolved : Verdict::reproduced;
       if (std::isfinite(untested))
-        j.hints.push_back("reproduced on the bound: the true ratio is " +
-                          std::string(lower ? "at least" : "at most") + " this, " +
+        j.hints.push_back("the bound lies inside: the true ratio is " +
+                          std::string(lower ? "at least" : "at most") + " this, but " +
                           (lower ? "staying below " : "staying above ") + fmt(untested) +
                           " is not shown");
     } else {

@@ -195,11 +195,11 @@ study::Parts unfailed_fig6(double final_deg, double energy) {
 }
 
 TEST(StudyClaims, UnfailedSpecimensGiveLowerBounds) {
-  // Final angle 12 over angle 1: the lower bound [11.5, 12.6] lies inside [5, 20]: reproduced on
-  // the bound, and the hint says that staying below 20 is not shown.
+  // Final angle 12 over angle 1: the lower bound [11.5, 12.6] lies inside [5, 20]: "at least 5x"
+  // is shown, "at most 20x" is not, so the claim is not resolved and the hint says why.
   json doc = study::evaluate_claims(unfailed_fig6(12.0, 10.0));
   json c = claim(doc, "C2");
-  EXPECT_EQ(c["verdict"], "reproduced");
+  EXPECT_EQ(c["verdict"], "not resolved");
   EXPECT_EQ(c["bound"], "lower");
   EXPECT_EQ(c["points"][0]["lower_bounds"], 3);
   EXPECT_TRUE(has_hint(c, "3 of 3 specimen(s) at fig6 strength_ratio=2.5 had not failed"));
@@ -207,7 +207,7 @@ TEST(StudyClaims, UnfailedSpecimensGiveLowerBounds) {
   EXPECT_EQ(c["ours"].get<std::string>().rfind(">= 12", 0), 0u) << c["ours"];
   // Energy 10 of unfailed specimens: the same rule.
   EXPECT_EQ(claim(doc, "C3")["bound"], "lower");
-  EXPECT_EQ(claim(doc, "C3")["verdict"], "reproduced");
+  EXPECT_EQ(claim(doc, "C3")["verdict"], "not resolved");
   // Final angle 24: the bound [22.9, 25.1] already exceeds 20 — the true ratio only more so.
   c = claim(study::evaluate_claims(unfailed_fig6(24.0, 10.0)), "C2");
   EXPECT_EQ(c["verdict"], "not reproduced");
