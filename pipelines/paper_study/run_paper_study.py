@@ -72,8 +72,12 @@ def part_plan(name, part, tier, tier_name, scene_dir):
     if not 1 <= seeds <= 100:
         fail(2, f"{where}: seeds {seeds} outside [1, 100]")
     scene = os.path.normpath(os.path.join(scene_dir, part.get("scene", "bending.ini")))
-    sets = split_list(tier.get("set")) + split_list(part.get("set"))
     varies = [substitute(v, tier, where) for v in split_list(part.get("vary"))]
+    varied = {v.split("=", 1)[0].strip() for v in varies}
+    # A key the part varies overrides the tier's fixed value of it (the resolution part varies the
+    # automaton size that a tier fixes for every other part).
+    sets = [s for s in split_list(tier.get("set")) + split_list(part.get("set"))
+            if s.split("=", 1)[0].strip() not in varied]
     if not varies:
         fail(2, f"{where}: 'vary' is empty")
     return {"scene": scene, "set": sets, "vary": varies, "seeds": seeds,
