@@ -400,6 +400,34 @@ json resolution_table(const Parts& parts) {
   return out;
 }
 
+const char* const kFig8ResolutionPart = "fig8_resolution";
+
+/// C6 and C8 judged again at every automaton size of part fig8_resolution (the pre-fracture state
+/// of Fig. 8 at several d): is the gradient ratio a property of the zones or of the resolution?
+/// Same quantities and ranges as C6 and C8; informational (the claims themselves use part fig8).
+json fig8_resolution_table(const Parts& parts) {
+  json out = {{"part", kFig8ResolutionPart}, {"rows", json::array()}};
+  const auto it = parts.find(kFig8ResolutionPart);
+  if (it == parts.end()) {
+    out["hint"] = std::string("part ") + kFig8ResolutionPart + " missing";
+    return out;
+  }
+  auto sizes = it->second.distinct_numbers(kSizeKey);
+  std::reverse(sizes.begin(), sizes.end());  // coarsest first, as the resolution table
+  for (const auto& [size, text] : sizes) {
+    json row = {{"automaton_size_um", size}};
+    for (const char* id : {"C6", "C8"}) {
+      RatioClaim spec = paper_ratio_claim(id);
+      spec.num_part = spec.den_part = kFig8ResolutionPart;
+      spec.num_point.emplace_back(kSizeKey, text);
+      spec.den_point.emplace_back(kSizeKey, text);
+      row[id] = sub_result(spec, parts);
+    }
+    out["rows"].push_back(row);
+  }
+  return out;
+}
+
 std::string md_cell(std::string s) {
   std::string o;
   for (char ch : s)
@@ -493,8 +521,8 @@ double RunTable::number(std::size_t row, const std::string& column) const {
 }
 
 const std::vector<std::string>& claim_part_names() {
-  static const std::vector<std::string> names = {"fig6",     "wide_linear", "wide_power",
-                                                 "modified", "fig8",        "resolution"};
+  static const std::vector<std::string> names = {
+      "fig6", "wide_linear", "wide_power", "modified", "fig8", "fig8_resolution", "resolution"};
   return names;
 }
 
@@ -817,7 +845,9 @@ json evaluate_claims(const Parts& parts) {
           {"missing_parts", missing},
           {"claims", claims},
           {"informational",
-           {{"wide_zones", wide_zone_table(parts)}, {"resolution", resolution_table(parts)}}},
+           {{"wide_zones", wide_zone_table(parts)},
+            {"resolution", resolution_table(parts)},
+            {"fig8_resolution", fig8_resolution_table(parts)}}},
           {"rules", "docs/theory/paper-claims.md"}};
 }
 
@@ -900,6 +930,22 @@ std::string claims_markdown(const json& doc) {
             std::find(notes.begin(), notes.end(), h) == notes.end())
           notes.push_back(h);
   if (!notes.empty()) os << "\n" << joined(notes) << ".\n";
+
+  const json& f8 = doc["informational"]["fig8_resolution"];
+  os << "\n## C6 and C8 against the automaton size (informational)\n\n";
+  if (f8.contains("hint")) {
+    os << f8["hint"].get<std::string>() << ".\n";
+  } else {
+    os << "Part fig8_resolution: the pre-fracture state at each d; the claims' quantities and "
+          "ranges.\n\n| d, um | C6 gradient narrow/wide [95 % CI] | C6 verdict | C8 hardening "
+          "slope wide/narrow [95 % CI] | C8 verdict |\n|---|---|---|---|---|\n";
+    for (const auto& r : f8["rows"])
+      os << "| " << fmt(r["automaton_size_um"].get<double>()) << " | "
+         << md_cell(r["C6"]["ours"].get<std::string>()) << " | "
+         << r["C6"]["verdict"].get<std::string>() << " | "
+         << md_cell(r["C8"]["ours"].get<std::string>()) << " | "
+         << r["C8"]["verdict"].get<std::string>() << " |\n";
+  }
 
   const json& res = doc["informational"]["resolution"];
   os << "\n## Resolution (informational)\n\n";

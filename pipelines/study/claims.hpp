@@ -48,7 +48,8 @@ class RunTable {
   std::vector<std::vector<std::string>> cells_;
 };
 
-/// A study's parts by name (fig6, wide_linear, wide_power, modified, fig8, resolution).
+/// A study's parts by name (fig6, wide_linear, wide_power, modified, fig8, fig8_resolution,
+/// resolution).
 using Parts = std::map<std::string, RunTable>;
 /// The part names the claims read.
 const std::vector<std::string>& claim_part_names();

@@ -77,9 +77,12 @@ Verdict verdict_in_range(const Interval& v, double low, double high) {
 
 const char* verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::reproduced: return "reproduced";
-    case Verdict::not_reproduced: return "not reproduced";
-    case Verdict::not_resolved: return "not resolved";
+    case Verdict::reproduced:
+      return "reproduced";
+    case Verdict::not_reproduced:
+      return "not reproduced";
+    case Verdict::not_resolved:
+      return "not resolved";
   }
   return "not resolved";
 }

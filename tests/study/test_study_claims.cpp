@@ -364,6 +364,32 @@ TEST(StudyClaims, ResolutionChangeFromTheCoarsestSize) {
               1.1 * std::exp(kH3) - 1.0, 1e-5);
 }
 
+TEST(StudyClaims, GradientAndSlopeClaimsAtEveryAutomatonSize) {
+  // Part fig8_resolution: at d = 0.6 the wide zone's gradient is the larger (narrow/wide 0.7: C6
+  // not reproduced, the whole interval below 2); at d = 0.3 it is 2.5x smaller (inside [2, 3]
+  // with cv 0.02: reproduced). Hardening slope wide/narrow 1.35 at both (C8 reproduced).
+  TableText t({"interface.kind", "mca.automaton_size_um"});
+  const char* g = "gradient_path_max_median_MPa_per_um";
+  const char* h = "hardening_slope_per_deg";
+  t.three({"narrow", "0.6"}, {{g, 70.0}, {h, 0.1}});
+  t.three({"wide", "0.6"}, {{g, 100.0}, {h, 0.135}});
+  t.three({"narrow", "0.3"}, {{g, 250.0}, {h, 0.1}});
+  t.three({"wide", "0.3"}, {{g, 100.0}, {h, 0.135}});
+  const json doc = study::evaluate_claims({{"fig8_resolution", t.table()}});
+  const json& r = doc["informational"]["fig8_resolution"];
+  ASSERT_EQ(r["rows"].size(), 2u);
+  EXPECT_DOUBLE_EQ(r["rows"][0]["automaton_size_um"].get<double>(), 0.6);  // coarsest first
+  EXPECT_NEAR(r["rows"][0]["C6"]["value"].get<double>(), 0.7, 1e-12);
+  EXPECT_EQ(r["rows"][0]["C6"]["verdict"], "not reproduced");
+  EXPECT_NEAR(r["rows"][1]["C6"]["value"].get<double>(), 2.5, 1e-12);
+  EXPECT_EQ(r["rows"][1]["C6"]["verdict"], "reproduced");
+  EXPECT_EQ(r["rows"][1]["C8"]["verdict"], "reproduced");
+  // The claims themselves stay on part fig8 (missing here).
+  EXPECT_EQ(claim(doc, "C6")["verdict"], "not resolved");
+  EXPECT_NE(study::claims_markdown(doc).find("| 0.3 | 2.5"), std::string::npos)
+      << study::claims_markdown(doc);
+}
+
 TEST(StudyClaims, MissingPartsAreNotResolvedNeverACrash) {
   // No part at all: every claim not resolved (the modified layer keeps its own label), each hint
   // naming the missing part; the markdown still renders.
@@ -375,7 +401,7 @@ TEST(StudyClaims, MissingPartsAreNotResolvedNeverACrash) {
   }
   EXPECT_TRUE(has_hint(claim(doc, "C1"), "part fig6 missing"));
   EXPECT_TRUE(has_hint(claim(doc, "C6"), "part fig8 missing"));
-  EXPECT_EQ(doc["missing_parts"].size(), 6u);
+  EXPECT_EQ(doc["missing_parts"].size(), 7u);
   const std::string md = study::claims_markdown(doc);
   EXPECT_NE(md.find("| C1 strength about x2"), std::string::npos) << md;
   EXPECT_NE(md.find("part resolution missing"), std::string::npos);

@@ -79,16 +79,17 @@ TEST(StudyStatistics, IntervalsCoverTheirLevel) {
     return cs::sample_of(v);
   };
   const int trials = 4000;
-  EXPECT_NEAR(coverage(trials, [&](int) { return cs::mean_interval(draw(5.0, 1.0, 5)); }, 5.0),
+  EXPECT_NEAR(coverage(
+                  trials, [&](int) { return cs::mean_interval(draw(5.0, 1.0, 5)); }, 5.0),
               0.95, 0.012);
   // Welch with unequal spreads and sizes (the case it exists for). Welch's dof is an
   // approximation that runs slightly liberal for the smallest samples (n = 3 beside a spread 4x
   // larger: 0.935 measured), so the sizes are those of the study's points (5 and 6 seeds).
-  EXPECT_NEAR(coverage(
-                  trials,
-                  [&](int) { return cs::difference_interval(draw(3.0, 0.5, 5), draw(1.0, 2.0, 6)); },
-                  2.0),
-              0.95, 0.012);
+  EXPECT_NEAR(
+      coverage(
+          trials,
+          [&](int) { return cs::difference_interval(draw(3.0, 0.5, 5), draw(1.0, 2.0, 6)); }, 2.0),
+      0.95, 0.012);
   // Ratio by the log-delta method: accurate for coefficients of variation of ~10 %, as the
   // strength and angle metrics have over seeds.
   EXPECT_NEAR(
