@@ -391,7 +391,7 @@ def part_cost(part, log_entry):
     return {"runs": len(part.runs), "complete": len(complete),
             "seeds": len({r["seed"] for r in part.runs}), "automaton_steps": steps,
             "run_wall_time_s": run_wall, "part_wall_time_s": log_entry.get("wall_time_s"),
-            "ranks": log_entry.get("ranks"), "command": log_entry.get("command", "")}
+            "ranks": log_entry.get("ranks"), "command": relative(log_entry.get("command", ""))}
 
 
 def versions(parts):
