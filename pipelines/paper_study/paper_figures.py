@@ -436,6 +436,9 @@ def readme(parts, tier, tier_name, log, figures, out, study_path):
     lines += [f"- `{f}`" for f in figures]
     lines += [f"- `{n}_runs.csv`, `{n}_stats.csv`: every run, and mean/std/95 % CI per point"
               for n in parts]
+    if os.path.isfile(os.path.join(out, "notes.md")):
+        lines.append("- `notes.md`: the reading of these results claim by claim, with the likely "
+                     "reasons where a claim does not come out (written by hand, dated)")
     lines += ["- `sweep_stats.csv`: Fig. 6's statistics (= `fig6_stats.csv`)",
               "- `claims.md`, `claims.json`: the paper's claims, one by one", "",
               "## Versions", "",
