@@ -756,7 +756,8 @@ int main(int argc, char** argv) {
         "no-elastic", "rate: skip the elastic load-linearity runs")(
         "part", po::value<std::vector<std::string>>()->composing(),
         "claims: a part of the paper study, NAME=DIR (DIR a sweep folder with sweep.csv; "
-        "repeatable; NAME fig6, wide_linear, wide_power, modified, fig8, fig8_resolution or resolution)");
+        "repeatable; NAME fig6, wide_linear, wide_power, modified, fig8, fig8_resolution or "
+        "resolution)");
   };
   program.body = [&ctx](const cli::CommonOptions& opts, const io::Parameters& p,
                         const po::variables_map& vm) {

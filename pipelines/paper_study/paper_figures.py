@@ -14,12 +14,10 @@ computes a statistic that the tool reports.
 import argparse
 import configparser
 import csv
-import glob
 import json
 import math
 import os
 import platform
-import re
 import shutil
 import sys
 import time
@@ -81,6 +79,11 @@ class Part:
 
     def label(self, point):
         return ", ".join(f"{a.split('.')[-1]}={v}" for a, v in zip(self.axes, point))
+
+
+def save(fig, out, name, dpi):
+    fig.savefig(os.path.join(out, name), dpi=dpi)
+    plt.close(fig)
 
 
 def interval(stat, metric):
@@ -153,16 +156,14 @@ def fig6(parts, tier_text, out):
                  fontsize=9)
     fig.text(0.5, 0.005, note, ha="center", fontsize=7)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(os.path.join(out, "fig6a.png"), dpi=130)
-    plt.close(fig)
+    save(fig, out, "fig6a.png", 130)
     fig, ax = plt.subplots(figsize=(6, 4.3))
     plot_metric(ax, parts, *METRICS[2])
     ax.legend(fontsize=7)
     fig.suptitle("Fig. 6b — fracture energy vs interface strength\n" + tier_text, fontsize=9)
     fig.text(0.5, 0.005, note, ha="center", fontsize=6)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    fig.savefig(os.path.join(out, "fig6b.png"), dpi=130)
-    plt.close(fig)
+    save(fig, out, "fig6b.png", 130)
 
 
 # Phase and pair-type codes of the snapshots (mixture/include/cermet/mixture/phase_map.hpp,
@@ -249,8 +250,7 @@ def fig7(parts, out):
                      fontsize=9)
         fig.tight_layout(rect=(0, 0.1, 1, 0.93))
         name = f"fig7_ratio{ratio}.png"
-        fig.savefig(os.path.join(out, name), dpi=170)
-        plt.close(fig)
+        save(fig, out, name, 170)
         made.append(name)
     return made
 
@@ -297,8 +297,7 @@ def fig8(parts, out):
     fig.colorbar(im, ax=list(axes), label="stress intensity σ_int (MPa)", shrink=0.9)
     fig.suptitle("Fig. 8 — stress intensity in the central part (|x − W/2| ≤ 30 µm), seed 1, "
                  "fracture off", fontsize=9)
-    fig.savefig(os.path.join(out, "fig8.png"), dpi=140)
-    plt.close(fig)
+    save(fig, out, "fig8.png", 140)
     return True
 
 
@@ -343,8 +342,7 @@ def load_curves(parts, out):
         ax.legend(fontsize=6, ncol=2)
     axes[-1, 0].set_xlabel("bending angle α (°)")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "load_curves.png"), dpi=120)
-    plt.close(fig)
+    save(fig, out, "load_curves.png", 120)
     return True
 
 
@@ -368,8 +366,7 @@ def hardening(parts, out):
     fig.suptitle("Slopes of the bending load curve, pre-fracture state (fracture off) — mean and "
                  "95 % CI over seeds", fontsize=9)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "hardening_slope.png"), dpi=130)
-    plt.close(fig)
+    save(fig, out, "hardening_slope.png", 130)
     return True
 
 

@@ -370,15 +370,24 @@ json modified_claim(const Parts& parts) {
 const char* const kResolutionPart = "resolution";
 const char* const kSizeKey = "mca.automaton_size_um";
 
-json resolution_table(const Parts& parts) {
-  json out = {{"part", kResolutionPart}, {"rows", json::array()}};
-  const auto it = parts.find(kResolutionPart);
+/// The automaton sizes of a resolution part, coarsest first (changes are measured from it), and
+/// the table's head; no sizes and a "missing" hint in `table` when the part is absent.
+std::vector<std::pair<double, std::string>> sizes_coarsest_first(const Parts& parts,
+                                                                 const char* part, json& table) {
+  table = {{"part", part}, {"rows", json::array()}};
+  const auto it = parts.find(part);
   if (it == parts.end()) {
-    out["hint"] = std::string("part ") + kResolutionPart + " missing";
-    return out;
+    table["hint"] = std::string("part ") + part + " missing";
+    return {};
   }
   auto sizes = it->second.distinct_numbers(kSizeKey);
-  std::reverse(sizes.begin(), sizes.end());  // coarsest first: the change is measured from it
+  std::reverse(sizes.begin(), sizes.end());
+  return sizes;
+}
+
+json resolution_table(const Parts& parts) {
+  json out;
+  const auto sizes = sizes_coarsest_first(parts, kResolutionPart, out);
   for (const auto& [size, text] : sizes) {
     json row = {{"automaton_size_um", size}};
     for (const auto& [metric, name] : three_metrics()) {
@@ -406,14 +415,8 @@ const char* const kFig8ResolutionPart = "fig8_resolution";
 /// of Fig. 8 at several d): is the gradient ratio a property of the zones or of the resolution?
 /// Same quantities and ranges as C6 and C8; informational (the claims themselves use part fig8).
 json fig8_resolution_table(const Parts& parts) {
-  json out = {{"part", kFig8ResolutionPart}, {"rows", json::array()}};
-  const auto it = parts.find(kFig8ResolutionPart);
-  if (it == parts.end()) {
-    out["hint"] = std::string("part ") + kFig8ResolutionPart + " missing";
-    return out;
-  }
-  auto sizes = it->second.distinct_numbers(kSizeKey);
-  std::reverse(sizes.begin(), sizes.end());  // coarsest first, as the resolution table
+  json out;
+  const auto sizes = sizes_coarsest_first(parts, kFig8ResolutionPart, out);
   for (const auto& [size, text] : sizes) {
     json row = {{"automaton_size_um", size}};
     for (const char* id : {"C6", "C8"}) {

@@ -30,7 +30,8 @@ const std::vector<RateDiagnostic>& rate_diagnostics();
 nlohmann::json diagnostic_value(const nlohmann::json& record, const std::string& name);
 
 /// Spread of one metric over seeds: the sample standard deviation and the half-width of the 95 %
-/// confidence interval of the mean (Student t with n − 1 degrees of freedom, study/statistics.hpp); null for n < 2.
+/// confidence interval of the mean (Student t with n − 1 degrees of freedom, study/statistics.hpp);
+/// null for n < 2.
 nlohmann::json seed_spread(const std::vector<double>& values);
 
 /// The evaluation. `axes[0]` is the speed axis (bending.velocity_m_per_s); `records` follow the

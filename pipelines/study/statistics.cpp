@@ -36,8 +36,8 @@ Interval mean_interval(const Sample& s, double level) {
 
 namespace {
 
-/// Welch-Satterthwaite degrees of freedom of va/na + vb/nb (va, vb: variances of the means'
-/// terms already divided by n). Both zero: any dof gives a zero-width interval.
+/// Welch-Satterthwaite degrees of freedom of qa + qb, the squared standard errors of two means
+/// (s^2 / n each). Both zero: any dof gives a zero-width interval.
 double welch_dof(double qa, long na, double qb, long nb) {
   const double q = qa + qb;
   const double den = qa * qa / double(na - 1) + qb * qb / double(nb - 1);

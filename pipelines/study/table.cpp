@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "study/statistics.hpp"
 #include "study/claims.hpp"
+#include "study/statistics.hpp"
 
 namespace cermet::study {
 
