@@ -6,6 +6,7 @@ add_library(cermet_compare STATIC
   ${CMAKE_CURRENT_LIST_DIR}/compare/table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/curves.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compare/plastic_zone.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/comparison.cpp)
 target_include_directories(cermet_compare PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(cermet_compare PUBLIC cermet_mixture PRIVATE cermet_warnings)

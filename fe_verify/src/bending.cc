@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
@@ -55,6 +56,24 @@ class BendingProblem : public ElastoplasticProblem {
     bool regularise = false;
     double band_m = 0;
   };
+  /// A load patch (docs/theory/load-points.md §2, the MCA's default load-point law): a flat shoe
+  /// tangent to cylinder c where it faces the specimen pushes the face under it through the
+  /// weighted mean penetration δ̄ = ∫ψ(t/w) δ(t) dt / ∫ψ(t/w) dt, energy U = ½ K δ̄² for δ̄ > 0.
+  /// In small strain δ is linear in u: δ̄ = δ̄₀ − n_y Σ_j a_j u_j over the y-DoFs j of the face,
+  /// a_j = ∫ψ φ_j dt / ∫ψ dt, so that the force on DoF j is K δ̄ n_y a_j and the tangent the
+  /// rank-one K a aᵀ: no contact set changes from one Newton iterate to the next.
+  struct LoadPatch {
+    std::vector<types::global_dof_index> dofs;  ///< y-DoFs under the patch (all ranks)
+    std::vector<double> weights;                ///< a_j, Σ a_j = 1
+    double normal_y = 1;                        ///< n_y: +1 supports (push up), −1 mandrel
+    double face_y_m = 0, shoe_y_m = 0;          ///< reference face and current shoe heights
+    double penetration_m = 0;                   ///< δ̄ at the current iterate
+    bool in_tangent = false;                    ///< stiffness assembled (δ̄ > 0 or regularised)
+  };
+  void make_load_patches();
+  void add_problem_couplings(DynamicSparsityPattern& dsp) override;
+  void assemble_global_terms() override;
+
   struct LoadPoint {
     double deflection_m, angle_deg, force_N_per_m, support_reaction_N_per_m;
     int newton_iterations;
@@ -92,6 +111,7 @@ class BendingProblem : public ElastoplasticProblem {
   double final_deflection_m_ = 0, deflection_m_ = 0;
   double penalty_Pa_per_m_ = 0;
   std::array<Cylinder, 3> cylinders_;  ///< left support, right support, mandrel
+  std::array<LoadPatch, 3> patches_;   ///< the same order (settings_.load_patch)
   QGauss<1> face_quadrature_;
   FEFaceValues<2> face_values_;
   std::vector<LoadPoint> curve_;
@@ -125,6 +145,91 @@ BendingProblem::BendingProblem(const Settings& s, const mixture::PhaseMap& map,
 void BendingProblem::set_load(double load) {
   deflection_m_ = load * final_deflection_m_;
   cylinders_[2].centre[1] = map_.height_m() + cylinders_[2].radius_m - deflection_m_;
+  patches_[2].shoe_y_m = map_.height_m() - deflection_m_;
+}
+
+// The weights a_j of every patch, from the locally owned faces, gathered on all ranks (a patch
+// spans a few tens of faces: ~100 numbers).
+void BendingProblem::make_load_patches() {
+  const double w = settings_.patch_half_width_m, H = map_.height_m();
+  for (int c = 0; c < 3; ++c) {
+    patches_[c].normal_y = c < 2 ? 1.0 : -1.0;
+    patches_[c].face_y_m = c < 2 ? 0.0 : H;
+    patches_[c].shoe_y_m = patches_[c].face_y_m;
+  }
+  std::array<std::map<types::global_dof_index, double>, 3> local;
+  std::array<double, 3> weight_integral{};
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned() || !cell->at_boundary()) continue;
+    for (const unsigned face : cell->face_indices()) {
+      if (!cell->face(face)->at_boundary()) continue;
+      const auto id = cell->face(face)->boundary_id();
+      if (id != 2 && id != 3) continue;
+      bool near = false;
+      for (int c = 0; c < 3; ++c)
+        near |= cylinders_[c].boundary == id &&
+                std::abs(cell->face(face)->center()[0] - cylinders_[c].centre[0]) < w + cell_size_m_;
+      if (!near) continue;
+      face_values_.reinit(cell, face);
+      cell->get_dof_indices(dofs);
+      for (int c = 0; c < 3; ++c) {
+        if (cylinders_[c].boundary != id) continue;
+        for (unsigned q = 0; q < face_quadrature_.size(); ++q) {
+          const double t = face_values_.quadrature_point(q)[0] - cylinders_[c].centre[0];
+          const double psi = scene::load_patch_weight(t / w) * face_values_.JxW(q);
+          if (psi == 0) continue;
+          weight_integral[c] += psi;
+          for (unsigned i = 0; i < fe_.n_dofs_per_cell(); ++i) {
+            if (fe_.system_to_component_index(i).first != 1) continue;
+            const double phi = face_values_.shape_value(i, q);
+            if (phi != 0) local[c][dofs[i]] += psi * phi;
+          }
+        }
+      }
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    const double integral = Utilities::MPI::sum(weight_integral[c], mpi_communicator_);
+    const std::vector<std::pair<types::global_dof_index, double>> mine(local[c].begin(),
+                                                                        local[c].end());
+    std::map<types::global_dof_index, double> all;
+    for (const auto& part : Utilities::MPI::all_gather(mpi_communicator_, mine))
+      for (const auto& [dof, value] : part) all[dof] += value;
+    patches_[c].dofs.clear();
+    patches_[c].weights.clear();
+    for (const auto& [dof, value] : all) {
+      patches_[c].dofs.push_back(dof);
+      patches_[c].weights.push_back(value / integral);
+    }
+  }
+}
+
+void BendingProblem::add_problem_couplings(DynamicSparsityPattern& dsp) {
+  if (!settings_.load_patch) return;
+  make_load_patches();
+  for (const auto& p : patches_)
+    for (const auto i : p.dofs)
+      if (locally_owned_dofs_.is_element(i))
+        for (const auto j : p.dofs) dsp.add(i, j);
+}
+
+void BendingProblem::assemble_global_terms() {
+  if (!settings_.load_patch) return;
+  const double K = settings_.patch_stiffness_Pa;
+  for (int c = 0; c < 3; ++c) {
+    const LoadPatch& p = patches_[c];
+    const double force = K * std::max(p.penetration_m, 0.0) * p.normal_y;  // on the specimen
+    for (std::size_t a = 0; a < p.dofs.size(); ++a) {
+      const auto i = p.dofs[a];
+      if (!locally_owned_dofs_.is_element(i)) continue;
+      system_rhs_(i) += force * p.weights[a];
+      force_scale_(i) += std::abs(force * p.weights[a]);
+      if (!p.in_tangent) continue;
+      for (std::size_t b = 0; b < p.dofs.size(); ++b)
+        system_matrix_.add(i, p.dofs[b], K * p.weights[a] * p.weights[b]);
+    }
+  }
 }
 
 template <class F>
@@ -159,6 +264,37 @@ void BendingProblem::for_each_contact_point(
 // A pre-pass over the contact faces finds which cylinders touch at the current iterate; one that
 // does not gets the band regularisation described at the top.
 void BendingProblem::before_assembly() {
+  if (settings_.load_patch) {
+    // δ̄ of each patch from the owned DoFs' share, summed over the ranks.
+    std::array<double, 3> mean_u{};
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t a = 0; a < patches_[c].dofs.size(); ++a)
+        if (locally_owned_dofs_.is_element(patches_[c].dofs[a]))
+          mean_u[c] += patches_[c].weights[a] * solution_(patches_[c].dofs[a]);
+    for (int c = 0; c < 3; ++c) {
+      LoadPatch& p = patches_[c];
+      p.penetration_m = -p.normal_y * (Utilities::MPI::sum(mean_u[c], mpi_communicator_) +
+                                       p.face_y_m - p.shoe_y_m);
+      Cylinder& cyl = cylinders_[c];
+      cyl.force_on_specimen_N_per_m = 0;
+      cyl.force_on_specimen_N_per_m[1] =
+          settings_.patch_stiffness_Pa * std::max(p.penetration_m, 0.0) * p.normal_y;
+      cyl.active_points = p.penetration_m > 0 ? 1 : 0;
+      cyl.min_gap_m = -p.penetration_m;
+      cyl.contact_x_min_m = cyl.centre[0] - settings_.patch_half_width_m;
+      cyl.contact_x_max_m = cyl.centre[0] + settings_.patch_half_width_m;
+    }
+    // A support that the pushing mandrel needs but that does not (yet) carry load enters the
+    // tangent anyway (its one-sided derivative), so that the first iterate of a load step is not
+    // singular; such an iterate is never accepted (iterate_admissible).
+    const bool pushed = patches_[2].penetration_m > 0;
+    for (int c = 0; c < 3; ++c) {
+      cylinders_[c].regularise = c < 2 && pushed && patches_[c].penetration_m <= 0;
+      patches_[c].in_tangent = patches_[c].penetration_m > 0 || cylinders_[c].regularise ||
+                               (c == 2 && patches_[c].penetration_m >= 0);
+    }
+    return;
+  }
   for (auto& c : cylinders_) {
     c.active_points = 0;
     c.min_gap_m = std::numeric_limits<double>::max();
@@ -193,7 +329,7 @@ void BendingProblem::before_assembly() {
 void BendingProblem::assemble_boundary_terms(
     const typename DoFHandler<2>::active_cell_iterator& cell, const dealii::Vector<double>& local_u,
     FullMatrix<double>& matrix, dealii::Vector<double>& rhs, dealii::Vector<double>& scale) {
-  if (!cell->at_boundary()) return;
+  if (settings_.load_patch || !cell->at_boundary()) return;
   const double k = penalty_Pa_per_m_;
   const unsigned n = fe_.n_dofs_per_cell();
   for_each_contact_point(
@@ -233,6 +369,7 @@ void BendingProblem::assemble_boundary_terms(
 }
 
 void BendingProblem::after_assembly() {
+  if (settings_.load_patch) return;  // before_assembly set the patches' forces on every rank
   for (auto& c : cylinders_) {
     for (int d = 0; d < 2; ++d)
       c.force_on_specimen_N_per_m[d] =

@@ -16,7 +16,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iomanip>
+#include <map>
 #include <sstream>
+
+#include <Epetra_Map.h>
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
 
 #include "cermet/io/errors.hpp"
 #include "cermet/io/progress.hpp"
@@ -52,17 +58,39 @@ bool ParallelSession::any(bool flag) {
 
 // -------------------------------------------------------------------------------- Timings ----
 
-nlohmann::json Timings::to_json() const {
-  return {{"setup_s", setup_s},
-          {"assembly_s", assembly_s},
+void LinearAlgebraCost::add(const LinearAlgebraCost& o) {
+  assembly_s += o.assembly_s;
+  preconditioner_s += o.preconditioner_s;
+  solve_s += o.solve_s;
+  assemblies += o.assemblies;
+  preconditioner_builds += o.preconditioner_builds;
+  linear_solves += o.linear_solves;
+  linear_iterations += o.linear_iterations;
+  max_linear_iterations = std::max(max_linear_iterations, o.max_linear_iterations);
+}
+
+nlohmann::json LinearAlgebraCost::to_json() const {
+  return {{"assembly_s", assembly_s},
+          {"preconditioner_s", preconditioner_s},
           {"solve_s", solve_s},
-          {"postprocess_s", postprocess_s},
-          {"output_s", output_s},
           {"assemblies", assemblies},
-          {"newton_iterations", newton_iterations},
+          {"preconditioner_builds", preconditioner_builds},
+          {"linear_solves", linear_solves},
           {"linear_iterations", linear_iterations},
-          {"load_increments", load_increments},
-          {"cutbacks", cutbacks}};
+          {"max_linear_iterations_per_solve", max_linear_iterations},
+          {"mean_linear_iterations_per_solve",
+           linear_solves > 0 ? double(linear_iterations) / linear_solves : 0.0}};
+}
+
+nlohmann::json Timings::to_json() const {
+  nlohmann::json j = linear_algebra.to_json();
+  j["setup_s"] = setup_s;
+  j["postprocess_s"] = postprocess_s;
+  j["output_s"] = output_s;
+  j["newton_iterations"] = newton_iterations;
+  j["load_increments"] = load_increments;
+  j["cutbacks"] = cutbacks;
+  return j;
 }
 
 // ------------------------------------------------------------------- ElastoplasticProblem ----
@@ -156,6 +184,7 @@ void ElastoplasticProblem::setup_dofs() {
 
   DynamicSparsityPattern dsp(locally_relevant_dofs_);
   DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
+  add_problem_couplings(dsp);
   SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs_, mpi_communicator_,
                                              locally_relevant_dofs_);
   system_matrix_.reinit(locally_owned_dofs_, locally_owned_dofs_, dsp, mpi_communicator_);
@@ -172,8 +201,37 @@ void ElastoplasticProblem::setup_dofs() {
   use_direct_ = ls.solver == LinearSolver::Direct ||
                 (ls.solver == LinearSolver::Auto && dof_handler_.n_dofs() <= ls.direct_max_dofs &&
                  Utilities::MPI::n_mpi_processes(mpi_communicator_) == 1);
-  // AMG needs the rigid translations (the near null space) of the elasticity operator.
+  // AMG needs the rigid-body modes (the near null space) of the elasticity operator.
   DoFTools::extract_constant_modes(dof_handler_, ComponentMask(dim, true), constant_modes_);
+  if (!use_direct_) make_near_null_space();
+}
+
+// Smoothed-aggregation AMG interpolates the near-null space exactly on every level; for plane
+// elasticity that is the two translations and the in-plane rotation (-y, x). Without the
+// rotation the coarse spaces miss the bending modes of a slender specimen, which CG then has to
+// resolve itself (docs/theory/fe-newton.md §3). Coordinates are taken about the domain centre
+// and scaled by the domain size so that the three vectors are of comparable size.
+void ElastoplasticProblem::make_near_null_space() {
+  const Epetra_Map& rows = system_matrix_.trilinos_matrix().DomainMap();
+  // A periodic cell has no rigid rotation (the periodicity constraints forbid it): translations
+  // only there.
+  const int n_modes = settings_.linear.amg_rotation_mode && !periodic_ ? 3 : 2;
+  near_null_space_ = std::make_unique<Epetra_MultiVector>(rows, n_modes);
+  std::map<types::global_dof_index, Point<dim>> support;
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
+  const double cx = 0.5 * (x0_m_ + x1_m_), cy = 0.5 * (y0_m_ + y1_m_);
+  const double scale = 1.0 / std::max(x1_m_ - x0_m_, y1_m_ - y0_m_);
+  for (int row = 0; row < rows.NumMyElements(); ++row) {
+    const types::global_dof_index dof = rows.GID64(row);
+    const auto local = locally_owned_dofs_.index_within_set(dof);
+    const bool is_x = constant_modes_[0][local];
+    const auto point = support.find(dof);
+    AssertThrow(point != support.end(), ExcInternalError());
+    const double x = (point->second[0] - cx) * scale, y = (point->second[1] - cy) * scale;
+    (*near_null_space_)[0][row] = is_x ? 1.0 : 0.0;
+    (*near_null_space_)[1][row] = is_x ? 0.0 : 1.0;
+    if (n_modes == 3) (*near_null_space_)[2][row] = is_x ? -y : x;
+  }
 }
 
 void ElastoplasticProblem::setup_quadrature_point_data() {
@@ -379,6 +437,7 @@ void ElastoplasticProblem::assemble_system() {
       for (unsigned a = 0; a < 3; ++a)
         constraints_.distribute_local_to_global(cell_coupling[a], dofs, macro_coupling_[a]);
   }
+  assemble_global_terms();
   system_matrix_.compress(VectorOperation::add);
   system_rhs_.compress(VectorOperation::add);
   force_scale_.compress(VectorOperation::add);
@@ -391,45 +450,107 @@ void ElastoplasticProblem::assemble_system() {
     area_ = Utilities::MPI::sum(area_, mpi_communicator_);
   }
   after_assembly();
-  timings_.assembly_s += timer.wall_time();
-  ++timings_.assemblies;
+  increment_cost_.assembly_s += timer.wall_time();
+  ++increment_cost_.assemblies;
+}
+
+void ElastoplasticProblem::build_amg() {
+  Timer timer;
+  // Settings of step-42 for vector-valued Q2 elasticity; the near-null space is ours.
+  TrilinosWrappers::PreconditionAMG::AdditionalData data;
+  data.elliptic = true;
+  data.higher_order_elements = settings_.degree > 1;
+  data.smoother_sweeps = settings_.linear.amg_smoother_sweeps;
+  data.aggregation_threshold = settings_.linear.amg_aggregation_threshold;
+  data.constant_modes = constant_modes_;
+  Teuchos::ParameterList parameters;
+  std::unique_ptr<Epetra_MultiVector> translations;
+  data.set_parameters(parameters, translations, system_matrix_);
+  parameters.set("null space: type", "pre-computed");
+  parameters.set("null space: dimension", near_null_space_->NumVectors());
+  parameters.set("null space: vectors", near_null_space_->Values());
+  amg_ = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+  amg_->initialize(system_matrix_, parameters);
+  amg_fresh_ = true;
+  amg_iterations_per_decade_ = 0;
+  increment_cost_.preconditioner_s += timer.wall_time();
+  ++increment_cost_.preconditioner_builds;
 }
 
 void ElastoplasticProblem::prepare_linear_solver() {
-  Timer timer;
   if (use_direct_) {
+    Timer timer;
     direct_ = std::make_unique<TrilinosWrappers::SolverDirect>(
         direct_control_, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
     direct_->initialize(system_matrix_);
-  } else {
-    // Settings of step-42 for vector-valued Q2 elasticity.
-    TrilinosWrappers::PreconditionAMG::AdditionalData data;
-    data.elliptic = true;
-    data.higher_order_elements = settings_.degree > 1;
-    data.smoother_sweeps = 2;
-    data.aggregation_threshold = 0.02;
-    data.constant_modes = constant_modes_;
-    amg_ = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-    amg_->initialize(system_matrix_, data);
+    increment_cost_.preconditioner_s += timer.wall_time();
+    ++increment_cost_.preconditioner_builds;
+  } else if (!amg_ || (!amg_fresh_ && amg_iterations_per_decade_ <= 0)) {
+    build_amg();
   }
-  timings_.solve_s += timer.wall_time();
 }
 
+// An AMG hierarchy built for an earlier tangent stays a good preconditioner while the tangent
+// changes little (the plastic zone and the contact set grow by a few points per iteration); its
+// setup costs as much as ~20 CG iterations. It is kept until a solve needs more than
+// fe.amg_rebuild_factor times the iterations per decade that the solve right after its build
+// needed, and rebuilt at once (and the solve repeated) if CG fails with it.
 unsigned ElastoplasticProblem::solve_linear(const Vector& b, Vector& x, double relative_tolerance) {
-  Timer timer;
   unsigned iterations = 1;
   if (use_direct_) {
+    Timer timer;
     direct_->solve(x, b);
+    increment_cost_.solve_s += timer.wall_time();
   } else {
-    SolverControl control(settings_.linear.max_iterations, relative_tolerance * b.l2_norm());
-    SolverCG<Vector> cg(control);
-    x = 0;
-    cg.solve(system_matrix_, x, b, *amg_);
-    iterations = control.last_step();
+    const double decades = std::max(1.0, -std::log10(relative_tolerance));
+    const auto cg_solve = [&](int max_iterations) {
+      Timer timer;
+      SolverControl control(max_iterations, relative_tolerance * b.l2_norm());
+      SolverCG<Vector> cg(control);
+      x = 0;
+      try {
+        cg.solve(system_matrix_, x, b, *amg_);
+      } catch (...) {
+        increment_cost_.solve_s += timer.wall_time();
+        increment_cost_.linear_iterations += control.last_step();
+        throw;
+      }
+      increment_cost_.solve_s += timer.wall_time();
+      return control.last_step();
+    };
+    // A reused hierarchy gets the iterations a fresh one would need times the rebuild factor
+    // (and a margin of 10); if that is not enough it is rebuilt at once and the solve repeated.
+    const bool reused = !amg_fresh_;
+    const int full = settings_.linear.max_iterations;
+    const int budget =
+        reused ? std::min(full, static_cast<int>(std::ceil(settings_.linear.amg_rebuild_factor *
+                                                           amg_iterations_per_decade_ * decades)) +
+                                    10)
+               : full;
+    try {
+      iterations = cg_solve(budget);
+    } catch (const SolverControl::NoConvergence&) {
+      if (!reused) throw;
+      build_amg();
+      iterations = cg_solve(full);
+    }
+    const double per_decade = iterations / decades;
+    if (std::getenv("CERMET_FE_DEBUG") && is_root())
+      std::fprintf(stderr, "    CG: %u iterations to %.1e (%s AMG, %.1f per decade, baseline %.1f)\n",
+                   iterations, relative_tolerance, amg_fresh_ ? "fresh" : "reused", per_decade,
+                   amg_iterations_per_decade_);
+    if (amg_fresh_) {
+      amg_iterations_per_decade_ = per_decade;
+      amg_fresh_ = false;
+    } else if (settings_.linear.amg_rebuild_factor <= 1.0 ||
+               per_decade > settings_.linear.amg_rebuild_factor * amg_iterations_per_decade_) {
+      amg_iterations_per_decade_ = 0;  // rebuild before the next solve
+    }
   }
-  timings_.solve_s += timer.wall_time();
-  timings_.linear_iterations += iterations;
-  current_linear_iterations_ += iterations;
+  ++increment_cost_.linear_solves;
+  increment_cost_.linear_iterations += iterations;
+  increment_cost_.max_linear_iterations =
+      std::max(increment_cost_.max_linear_iterations, static_cast<int>(iterations));
   return iterations;
 }
 
@@ -437,6 +558,27 @@ void ElastoplasticProblem::compute_newton_update(double linear_tolerance, Vector
   prepare_linear_solver();
   solve_linear(system_rhs_, update, linear_tolerance);
   constraints_.distribute(update);
+}
+
+// Eisenstat & Walker (1996), choice 2: η_k = γ (ρ_k/ρ_{k−1})², γ = 0.9, safeguarded by
+// γ η_{k−1}² when that exceeds 0.1 (so that η does not collapse after one lucky step), capped at
+// η_max; and never tighter than needed to reach the Newton tolerance from here (0.5·tol/ρ_k),
+// which is what stops the oversolving of the last iterations.
+double ElastoplasticProblem::forcing_term(double rho, double previous_rho,
+                                          double previous_eta) const {
+  const auto& ls = settings_.linear;
+  if (ls.forcing == Forcing::Fixed) return ls.forcing_max;
+  constexpr double gamma = 0.9;
+  double eta = ls.forcing_max;
+  if (previous_rho > 0) {
+    const double ratio = rho / previous_rho;
+    eta = gamma * ratio * ratio;
+    const double safeguard = gamma * previous_eta * previous_eta;
+    if (safeguard > 0.1) eta = std::max(eta, safeguard);
+    eta = std::min(eta, ls.forcing_max);
+  }
+  if (rho > 0) eta = std::max(eta, 0.5 * settings_.newton.tolerance / rho);
+  return std::max(ls.tolerance_floor, std::min(eta, ls.forcing_max));
 }
 
 double ElastoplasticProblem::merit() const {
@@ -447,16 +589,17 @@ double ElastoplasticProblem::merit() const {
 // Newton's method for one load increment. Convergence is measured by the residual scaled with
 // the "force scale" Σ|B̄ᵀσ| per DoF (so that it is independent of units, mesh size and of the
 // load level, and non-zero even when the nodal forces cancel, as in a homogeneous RVE), together
-// with the scaled residual of any macro equations. The linear solves use a forcing term that
-// follows the residual (Eisenstat & Walker), which keeps the convergence quadratic without
-// solving the early iterations to round-off. A backtracking line search on |r| damps the
+// with the scaled residual of any macro equations. The linear solves use the Eisenstat–Walker
+// forcing term (forcing_term): loose while the residual is large, tightening as it converges,
+// which keeps the convergence superlinear (quadratic with a direct solver) without solving the
+// early iterations to round-off. A backtracking line search on |r| damps the
 // overshoots of contact and plastic active-set changes far from the solution; near it the full
 // step is always taken, so the quadratic rate is untouched.
 bool ElastoplasticProblem::newton(double load) {
   set_load(load);
   NewtonRecord record;
   record.load_to = load;
-  current_linear_iterations_ = 0;
+  increment_cost_ = {};
   const auto& ns = settings_.newton;
   const auto scaled_residual = [&]() {
     const double r = system_rhs_.l2_norm(), s = force_scale_.l2_norm();
@@ -490,7 +633,9 @@ bool ElastoplasticProblem::newton(double load) {
       record.failure = "the residual diverged";
       break;
     }
-    const double eta = std::clamp(0.1 * rho, settings_.linear.tolerance_floor, 1e-3);
+    const double eta = forcing_term(rho, iteration > 0 ? record.residuals[iteration - 1] : 0.0,
+                                    record.forcing.empty() ? 0.0 : record.forcing.back());
+    record.forcing.push_back(eta);
     try {
       update = 0;
       compute_newton_update(eta, update);
@@ -520,7 +665,9 @@ bool ElastoplasticProblem::newton(double load) {
     }
     rho = scaled_residual();
   }
-  record.linear_iterations = current_linear_iterations_;
+  record.linear_iterations = increment_cost_.linear_iterations;
+  record.cost = increment_cost_;
+  timings_.linear_algebra.add(increment_cost_);
   newton_records_.push_back(record);
   return record.converged;
 }
@@ -574,7 +721,10 @@ void ElastoplasticProblem::follow_load_path(const std::vector<double>& targets,
       std::ostringstream os;
       os << label_ << " step " << (next + 1) << "/" << targets.size() << "  load " << load << "  "
          << describe_state(load) << "  Newton " << rec.residuals.size() - 1 << " it ("
-         << rec.linear_iterations << " linear), residual " << rec.residuals.back();
+         << rec.linear_iterations << " linear, max " << rec.cost.max_linear_iterations
+         << "/solve), residual " << rec.residuals.back() << std::setprecision(2) << std::fixed
+         << "  assembly " << rec.cost.assembly_s << " s, setup " << rec.cost.preconditioner_s
+         << " s (" << rec.cost.preconditioner_builds << "), solve " << rec.cost.solve_s << " s";
       progress(load / targets.back(), os.str());
       if (reached) {
         ++next;
@@ -726,12 +876,23 @@ nlohmann::json ElastoplasticProblem::describe_newton() const {
                      {"converged", r.converged},
                      {"iterations", its},
                      {"linear_iterations", r.linear_iterations},
+                     {"cost", r.cost.to_json()},
                      {"residuals", r.residuals},
+                     {"forcing", r.forcing},
                      {"quadratic_constants", constants},
                      {"failure", r.failure}});
   }
+  int max_converged = 0;
+  for (const auto& r : newton_records_)
+    if (r.converged) max_converged = std::max(max_converged, int(r.residuals.size()) - 1);
+  const auto& la = timings_.linear_algebra;
   return {{"increments", steps},
           {"max_iterations_per_increment", max_iterations},
+          {"max_iterations_per_converged_increment", max_converged},
+          {"max_linear_iterations_per_solve", la.max_linear_iterations},
+          {"mean_linear_iterations_per_solve",
+           la.linear_solves > 0 ? double(la.linear_iterations) / la.linear_solves : 0.0},
+          {"forcing", settings_.linear.forcing == Forcing::Fixed ? "fixed" : "eisenstat_walker"},
           {"max_quadratic_constant", max_constant},
           {"tolerance", settings_.newton.tolerance}};
 }

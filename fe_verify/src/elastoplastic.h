@@ -18,12 +18,15 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
+
+class Epetra_MultiVector;
 
 #include <functional>
 #include <memory>
@@ -55,19 +58,32 @@ struct QuadraturePointData {
   bool yielded = false;  ///< in the current increment
 };
 
+/// The cost of the linear algebra: what one load increment (or the whole run) spent.
+struct LinearAlgebraCost {
+  double assembly_s = 0;          ///< tangent and residual assembly (line-search trials included)
+  double preconditioner_s = 0;    ///< AMG hierarchy builds or direct factorisations
+  double solve_s = 0;             ///< Krylov iterations or triangular solves
+  int assemblies = 0, preconditioner_builds = 0, linear_solves = 0, linear_iterations = 0;
+  int max_linear_iterations = 0;  ///< of one solve
+  void add(const LinearAlgebraCost& other);
+  nlohmann::json to_json() const;
+};
+
 /// One load increment's Newton history (the residual ratios show the convergence order).
 struct NewtonRecord {
   double load_from = 0, load_to = 0;
   std::vector<double> residuals;  ///< scaled residual before each update
+  std::vector<double> forcing;    ///< relative linear tolerance η of each update
   int linear_iterations = 0;
+  LinearAlgebraCost cost;
   bool converged = false;
   std::string failure;
 };
 
 struct Timings {
-  double setup_s = 0, assembly_s = 0, solve_s = 0, postprocess_s = 0, output_s = 0;
-  int assemblies = 0, newton_iterations = 0, linear_iterations = 0, load_increments = 0,
-      cutbacks = 0;
+  double setup_s = 0, postprocess_s = 0, output_s = 0;
+  LinearAlgebraCost linear_algebra;
+  int newton_iterations = 0, load_increments = 0, cutbacks = 0;
   nlohmann::json to_json() const;
 };
 
@@ -137,9 +153,16 @@ class ElastoplasticProblem {
   /// Newton for one load increment from the current (predicted) state; true if converged.
   bool newton(double load);
   void assemble_system();
+  /// Builds the preconditioner (AMG) or factorisation (direct) for the current matrix, unless
+  /// the AMG of an earlier matrix still works (LinearSettings::amg_rebuild_factor).
   void prepare_linear_solver();
-  /// Solves K x = b to the relative tolerance; returns the iterations.
+  /// Solves K x = b to the relative tolerance; returns the iterations. A reused AMG that fails
+  /// to converge is rebuilt and the solve repeated once.
   unsigned solve_linear(const Vector& b, Vector& x, double relative_tolerance);
+  /// The relative tolerance of the next Newton correction (Eisenstat–Walker choice 2 or fixed):
+  /// `rho` the scaled residual now, `previous_rho` and `previous_eta` of the last iteration
+  /// (0 at the first).
+  double forcing_term(double rho, double previous_rho, double previous_eta) const;
   /// Merit of the current iterate for the line search: |r| and the macro residual (same units).
   double merit() const;
   /// Pins the displacement components in `components` at the mesh vertex nearest to `point`
@@ -162,6 +185,12 @@ class ElastoplasticProblem {
       const typename dealii::DoFHandler<dim>::active_cell_iterator&,
       const dealii::Vector<double>& /*local_u*/, dealii::FullMatrix<double>& /*matrix*/,
       dealii::Vector<double>& /*rhs*/, dealii::Vector<double>& /*scale*/) {}
+  /// Couplings beyond the cells' (the load patches join all DoFs under them): entries of
+  /// locally owned rows.
+  virtual void add_problem_couplings(dealii::DynamicSparsityPattern&) {}
+  /// Terms that are not a sum over cells (the load patches' rank-one stiffness), added to owned
+  /// rows of the matrix, the right-hand side and the force scale before they are compressed.
+  virtual void assemble_global_terms() {}
   virtual void after_assembly() {}
   /// Scaled residual of extra (macro) equations, 0 if none.
   virtual double extra_residual() const { return 0; }
@@ -220,6 +249,12 @@ class ElastoplasticProblem {
 
   bool use_direct_ = false;  ///< the resolved fe.linear_solver
   std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg_;
+  /// The AMG near-null space (translations and rotation, owned rows); ML keeps a pointer to it.
+  std::unique_ptr<Epetra_MultiVector> near_null_space_;
+  /// Iterations per decade of residual reduction of the first solve after the last AMG build;
+  /// 0 when the hierarchy must be (re)built before the next solve.
+  double amg_iterations_per_decade_ = 0;
+  bool amg_fresh_ = false;  ///< no solve has used the current hierarchy yet
   dealii::SolverControl direct_control_;
   std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_;
 
@@ -229,13 +264,17 @@ class ElastoplasticProblem {
 
   std::vector<NewtonRecord> newton_records_;
   Timings timings_;
-  int current_linear_iterations_ = 0;
+  LinearAlgebraCost increment_cost_;  ///< of the load increment in progress
 
  private:
   void make_grid();
   void setup_dofs();
   void setup_quadrature_point_data();
   void commit_history();
+  void build_amg();
+  /// Translations and the in-plane rotation about the domain centre at every owned DoF, in the
+  /// order of the matrix rows.
+  void make_near_null_space();
   /// Strain operators B̄_i(x_q) (Mandel) of all shape functions at all quadrature points; with
   /// B-bar the dilatation is replaced by its L2 projection onto P(k−1) on the cell.
   void strain_operators(const dealii::FEValues<dim>& fe_values, std::vector<Mandel4>& B) const;

@@ -32,14 +32,21 @@ nlohmann::json describe_map(const mixture::PhaseMap& map, const std::string& sou
 void print_bench(const nlohmann::json& problem, const std::string& label) {
   const auto& d = problem.at("discretisation");
   const auto& t = problem.at("timings");
-  std::printf("%-10s %10s %9s %11s %11s %10s %8s %8s %9s %6s\n", "problem", "dofs", "cell_um",
-              "setup_s", "assembly_s", "solve_s", "newton", "linear", "increments", "ranks");
-  std::printf("%-10s %10lu %9.4g %11.3f %11.3f %10.3f %8d %8d %9d %6d\n", label.c_str(),
-              d.at("dofs").get<unsigned long>(), d.at("cell_size_um").get<double>(),
+  std::printf("%-10s %10s %9s %9s %11s %9s %9s %7s %7s %7s %8s %6s %9s %6s\n", "problem", "dofs",
+              "cell_um", "setup_s", "assembly_s", "precond_s", "solve_s", "builds", "newton",
+              "linear", "max_lin", "incr", "dofs/s", "ranks");
+  const double linear_s = t.at("preconditioner_s").get<double>() + t.at("solve_s").get<double>();
+  const double dofs = d.at("dofs").get<double>();
+  // Throughput of the linear algebra: DoFs times Newton corrections per second of setup + solve.
+  const double throughput = linear_s > 0 ? dofs * t.at("newton_iterations").get<int>() / linear_s : 0;
+  std::printf("%-10s %10.0f %9.4g %9.3f %11.3f %9.3f %9.3f %7d %7d %7d %8d %6d %9.3g %6d\n",
+              label.c_str(), dofs, d.at("cell_size_um").get<double>(),
               t.at("setup_s").get<double>(), t.at("assembly_s").get<double>(),
-              t.at("solve_s").get<double>(), t.at("newton_iterations").get<int>(),
-              t.at("linear_iterations").get<int>(), t.at("load_increments").get<int>(),
-              d.at("mpi_ranks").get<int>());
+              t.at("preconditioner_s").get<double>(), t.at("solve_s").get<double>(),
+              t.at("preconditioner_builds").get<int>(), t.at("newton_iterations").get<int>(),
+              t.at("linear_iterations").get<int>(),
+              t.at("max_linear_iterations_per_solve").get<int>(),
+              t.at("load_increments").get<int>(), throughput, d.at("mpi_ranks").get<int>());
 }
 
 }  // namespace

@@ -165,6 +165,7 @@ std::string RveProblem::describe_state(double) const {
 nlohmann::json RveProblem::effective_stiffness() {
   macro_ = {};
   solution_ = 0;
+  increment_cost_ = {};
   assemble_system();
   prepare_linear_solver();
   std::array<Vector, 3> X;
@@ -172,6 +173,7 @@ nlohmann::json RveProblem::effective_stiffness() {
     X[j].reinit(locally_owned_dofs_, mpi_communicator_);
     solve_linear(macro_coupling_[j], X[j], settings_.linear.tolerance_floor);
   }
+  timings_.linear_algebra.add(increment_cost_);
   // |Y|·C_eff in the basis E_j, then Voigt form [σxx σyy σxy] = C [εxx εyy γxy].
   FullMatrix<double> S(3, 3), C(3, 3), compliance(3, 3);
   for (unsigned a = 0; a < 3; ++a)

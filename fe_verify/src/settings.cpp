@@ -13,6 +13,7 @@ namespace cermet::fe {
 void declare_fe_parameters(io::ParameterSchema& s) {
   scene::declare_specimen_parameters(s);
   scene::declare_bending_parameters(s);
+  scene::declare_load_contact_parameters(s);
   scene::declare_interface_metric_parameters(s);
   mixture::declare_material_law_parameters(s);
   s.boolean("effects.plasticity", true,
@@ -47,8 +48,24 @@ void declare_fe_parameters(io::ParameterSchema& s) {
            "auto: direct up to 100k DoFs on one rank, else cg_amg");
   s.real("fe.linear_tolerance", 1e-12, 1e-16, 1e-2, "",
          "Floor of the relative CG tolerance (the forcing term follows the Newton residual)");
+  s.choice("fe.forcing", "eisenstat_walker", {"eisenstat_walker", "fixed"},
+           "Relative tolerance of each Newton correction: eisenstat_walker (choice 2, eta <= "
+           "fe.forcing_max, never below what the Newton tolerance needs) or fixed (eta = "
+           "fe.forcing_max every iteration)");
+  s.real("fe.forcing_max", 0.01, 1e-12, 0.9, "",
+         "eta_max of the Eisenstat-Walker forcing term, or the fixed eta");
+  s.real("fe.amg_rebuild_factor", 1.5, 1.0, 1e6, "",
+         "The AMG hierarchy is reused until a solve needs this factor times the iterations per "
+         "decade of the solve right after the last rebuild (1: rebuild at every solve)");
+  s.integer("fe.amg_smoother_sweeps", 2, 1, 20, "Chebyshev smoother sweeps per AMG level");
+  s.real("fe.amg_aggregation_threshold", 0.02, 0.0, 1.0, "",
+         "AMG aggregation drops couplings weaker than this fraction of the diagonal");
+  s.boolean("fe.amg_rotation_mode", true,
+            "AMG near-null space with the in-plane rigid rotation besides the two translations");
   s.real("fe.contact_penalty", 10.0, 0.0, 1e8, "",
-         "Penalty stiffness of the cylinder contacts in units of E_binder / h_cell", true);
+         "Penalty stiffness of the cylinder contacts in units of E_binder / h_cell (used when "
+         "bending.load_contact is not patch)",
+         true);
   s.path("fe.sample_points", "",
          "CSV of points (header with x_um, y_um; e.g. the MCA automaton centres) where sigma_int "
          "is sampled",
@@ -113,8 +130,18 @@ Settings read_settings(const io::Parameters& p) {
                     : ls == "cg_amg" ? LinearSolver::CgAmg
                                      : LinearSolver::Auto;
   s.linear.tolerance_floor = p.real("fe.linear_tolerance");
+  s.linear.forcing =
+      p.text("fe.forcing") == "fixed" ? Forcing::Fixed : Forcing::EisenstatWalker;
+  s.linear.forcing_max = p.real("fe.forcing_max");
+  s.linear.amg_rebuild_factor = p.real("fe.amg_rebuild_factor");
+  s.linear.amg_rotation_mode = p.boolean("fe.amg_rotation_mode");
+  s.linear.amg_smoother_sweeps = static_cast<int>(p.integer("fe.amg_smoother_sweeps"));
+  s.linear.amg_aggregation_threshold = p.real("fe.amg_aggregation_threshold");
   s.load_steps = static_cast<int>(p.integer("fe.load_steps"));
   s.contact_penalty = p.real("fe.contact_penalty");
+  s.load_patch = p.text("bending.load_contact") == "patch";
+  s.patch_half_width_m = p.real("bending.patch_half_width_um") * 1e-6;
+  s.patch_stiffness_Pa = p.real("bending.patch_stiffness_GPa") * 1e9;
   if (p.has("fe.phase_map")) s.phase_map = p.path("fe.phase_map");
   if (p.has("fe.compare_phase_map")) s.compare_phase_map = p.path("fe.compare_phase_map");
   s.homogeneous_phase =
@@ -159,6 +186,11 @@ nlohmann::json to_json(const Settings& s) {
   j["linear_solver"] = s.linear.solver == LinearSolver::Direct  ? "direct"
                        : s.linear.solver == LinearSolver::CgAmg ? "cg_amg"
                                                                 : "auto";
+  j["load_contact"] = s.load_patch ? "patch" : "cylinder_penalty";
+  j["forcing"] = s.linear.forcing == Forcing::Fixed ? "fixed" : "eisenstat_walker";
+  j["forcing_max"] = s.linear.forcing_max;
+  j["amg_rebuild_factor"] = s.linear.amg_rebuild_factor;
+  j["amg_rotation_mode"] = s.linear.amg_rotation_mode;
   return j;
 }
 

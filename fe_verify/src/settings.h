@@ -21,6 +21,8 @@ namespace cermet::fe {
 
 enum class Problem { Rve, Bending };
 enum class LinearSolver { Auto, CgAmg, Direct };
+/// How tightly each Newton correction is solved (docs/theory/fe-newton.md §2).
+enum class Forcing { EisenstatWalker, Fixed };
 
 struct NewtonSettings {
   int max_iterations = 40;
@@ -32,8 +34,19 @@ struct NewtonSettings {
 struct LinearSettings {
   LinearSolver solver = LinearSolver::Auto;
   unsigned direct_max_dofs = 100000;  ///< auto: direct below this size on one rank
-  double tolerance_floor = 1e-12;     ///< smallest relative CG tolerance of the forcing term
+  Forcing forcing = Forcing::EisenstatWalker;
+  /// η_max of Eisenstat–Walker, or the fixed η. 0.01, not the 0.9 of smooth problems: a looser
+  /// correction lets the plastic zone wander (first plastic step of the default bending scene:
+  /// 17 Newton iterations at 0.1, 8 at 0.01 and with exact solves; docs/theory/fe-newton.md §2).
+  double forcing_max = 0.01;
+  double tolerance_floor = 1e-12;  ///< smallest relative CG tolerance of the forcing term
   int max_iterations = 10000;
+  /// AMG reuse: the hierarchy is rebuilt when a solve needs more than this factor times the
+  /// iterations per decade of residual reduction that the fresh hierarchy needed.
+  double amg_rebuild_factor = 1.5;
+  bool amg_rotation_mode = true;  ///< near-null space: translations and the in-plane rotation
+  int amg_smoother_sweeps = 2;            ///< Chebyshev sweeps per level
+  double amg_aggregation_threshold = 0.02;  ///< couplings weaker than this are dropped
 };
 
 struct Settings {
@@ -48,7 +61,12 @@ struct Settings {
   NewtonSettings newton;
   LinearSettings linear;
   int load_steps = 20;
-  double contact_penalty = 10;  ///< × E_binder / h_cell
+  double contact_penalty = 10;  ///< × E_binder / h_cell (cylinder contact)
+  /// The load points: the MCA's load patch (bending.load_contact = patch), or rigid cylinders
+  /// with penalty contact (the other laws, which have no continuum counterpart).
+  bool load_patch = true;
+  double patch_half_width_m = 3e-6;
+  double patch_stiffness_Pa = 300e9;  ///< N/m per m of penetration
 
   std::optional<std::filesystem::path> phase_map, compare_phase_map;
   mixture::Phase homogeneous_phase = mixture::Phase::Binder;

@@ -1,12 +1,14 @@
 #include "compare/comparison.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 #include "compare/curves.hpp"
+#include "compare/plastic_zone.hpp"
 #include "compare/table.hpp"
 
 namespace cermet::compare {
@@ -68,19 +70,33 @@ void drop_not_found(PointField& f, const Table& t) {
     if (found[k] == 0) f.value[k] = NAN;
 }
 
-void write_fields_csv(const fs::path& file, const Grid& g, const std::vector<double>& mca,
-                      const std::vector<double>& fe, const std::vector<std::uint8_t>& mask) {
+/// The smoothed fields of both solvers on the comparison grid (plastic: empty when a solver
+/// reports no plastic strain).
+struct SmoothedFields {
+  std::vector<double> mca_sigma_int_MPa, fe_sigma_int_MPa;
+  std::vector<double> mca_eq_plastic_strain, fe_eq_plastic_strain;
+};
+
+void write_fields_csv(const fs::path& file, const Grid& g, const SmoothedFields& f,
+                      const std::vector<std::uint8_t>& mask) {
   std::ofstream out(file);
-  out << "# sigma_int smoothed onto the comparison grid: nx = " << g.nx << ", ny = " << g.ny
+  const bool plastic = !f.mca_eq_plastic_strain.empty() && !f.fe_eq_plastic_strain.empty();
+  out << "# sigma_int" << (plastic ? " and eq_plastic_strain" : "")
+      << " smoothed onto the comparison grid: nx = " << g.nx << ", ny = " << g.ny
       << ", spacing_um = " << g.spacing_m * 1e6 << " (x fastest, row 0 at the bottom)\n";
-  out << "i,j,x_um,y_um,mca_MPa,fe_MPa,difference_MPa,compared\n";
-  char buf[200];
+  out << "i,j,x_um,y_um,mca_MPa,fe_MPa,difference_MPa,compared"
+      << (plastic ? ",mca_eq_plastic_strain,fe_eq_plastic_strain" : "") << "\n";
+  char buf[260];
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = g.index(i, j);
-      std::snprintf(buf, sizeof buf, "%d,%d,%.4f,%.4f,%.6g,%.6g,%.6g,%d\n", i, j, g.x(i) * 1e6,
-                    g.y(j) * 1e6, mca[k], fe[k], mca[k] - fe[k], int(mask[k]));
-      out << buf;
+      const double a = f.mca_sigma_int_MPa[k], b = f.fe_sigma_int_MPa[k];
+      int n = std::snprintf(buf, sizeof buf, "%d,%d,%.4f,%.4f,%.6g,%.6g,%.6g,%d", i, j,
+                            g.x(i) * 1e6, g.y(j) * 1e6, a, b, a - b, int(mask[k]));
+      if (plastic)
+        n += std::snprintf(buf + n, sizeof buf - std::size_t(n), ",%.6g,%.6g",
+                           f.mca_eq_plastic_strain[k], f.fe_eq_plastic_strain[k]);
+      out << buf << '\n';
     }
   if (!out) throw io::InputError(io::input_message(file.string(), "output", "cannot write", ""));
 }
@@ -152,8 +168,45 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
   const auto mask = region_mask(grid, region);
   const double separation = 4.0 * s.smoothing_length_m;
 
-  const auto mca_smooth = smooth_onto_grid(mca_field, grid, s.smoothing_length_m);
-  const auto fe_smooth = smooth_onto_grid(fe_field, grid, s.smoothing_length_m);
+  SmoothedFields smoothed;
+  smoothed.mca_sigma_int_MPa = smooth_onto_grid(mca_field, grid, s.smoothing_length_m);
+  smoothed.fe_sigma_int_MPa = smooth_onto_grid(fe_field, grid, s.smoothing_length_m);
+  const auto& mca_smooth = smoothed.mca_sigma_int_MPa;
+  const auto& fe_smooth = smoothed.fe_sigma_int_MPa;
+  // The plastic zones: the same kernel on each solver's equivalent plastic strain.
+  const bool plastic = mca.has("eq_plastic_strain") && fe_grid.has("eq_plastic_strain");
+  nlohmann::json plastic_json = nullptr;
+  if (plastic) {
+    const PointField mca_ep = column_field(mca, "x_ref_um", "y_ref_um", "eq_plastic_strain");
+    PointField fe_ep = column_field(fe_grid, "x_um", "y_um", "eq_plastic_strain");
+    drop_not_found(fe_ep, fe_grid);
+    smoothed.mca_eq_plastic_strain = smooth_onto_grid(mca_ep, grid, s.smoothing_length_m);
+    smoothed.fe_eq_plastic_strain = smooth_onto_grid(fe_ep, grid, s.smoothing_length_m);
+    std::vector<std::uint8_t> everywhere(grid.size(), 1);
+    const auto max_of = [](const std::vector<double>& v) {
+      double m = 0;
+      for (double x : v)
+        if (std::isfinite(x)) m = std::max(m, x);
+      return m;
+    };
+    plastic_json = {
+        {"rule",
+         "eq_plastic_strain of each solver smoothed with the sigma_int kernel; a grid point is "
+         "plastic where the smoothed value exceeds threshold_eq_plastic_strain"},
+        {"compared_region", to_json(zone_overlap(smoothed.mca_eq_plastic_strain,
+                                                 smoothed.fe_eq_plastic_strain, mask,
+                                                 s.plastic_threshold),
+                                    "mca", "fe")},
+        {"whole_specimen", to_json(zone_overlap(smoothed.mca_eq_plastic_strain,
+                                                smoothed.fe_eq_plastic_strain, everywhere,
+                                                s.plastic_threshold),
+                                   "mca", "fe")},
+        {"max_smoothed_eq_plastic_strain",
+         {{"mca", max_of(smoothed.mca_eq_plastic_strain)},
+          {"fe", max_of(smoothed.fe_eq_plastic_strain)}}},
+        {"max_eq_plastic_strain",
+         {{"mca", max_of(mca_ep.value)}, {"fe", max_of(fe_ep.value)}}}};
+  }
   const auto main = compare_on_grid(grid, mca_smooth, fe_smooth, mask, s.extremes, separation);
   // The same kernel on the FE values at the automaton centres: what remains of the difference
   // when both fields are sampled at the same points (the sampling's share of it).
@@ -161,7 +214,7 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
       grid, mca_smooth, smooth_onto_grid(fe_at_automata, grid, s.smoothing_length_m), mask,
       s.extremes, separation);
   fs::create_directories(out_dir);
-  write_fields_csv(out_dir / "fields.csv", grid, mca_smooth, fe_smooth, mask);
+  write_fields_csv(out_dir / "fields.csv", grid, smoothed, mask);
 
   nlohmann::json sensitivity = nlohmann::json::array();
   for (double l : s.sensitivity_lengths_m) {
@@ -226,6 +279,24 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
       {"fe_at_automata", gradient(lattice_field(fe_at_automata))},
       {"mca_native", at(mca_summary, "/results/comparison_state/interface_gradient")},
       {"fe_native", at(fe_summary, "/results/bending/postprocess/interface_gradient")}};
+  j["plastic"] = plastic_json;
+  // The load curves up to the comparison angle: the FE's quasi-static curve is the reference;
+  // the MCA's is dynamic (it rings about the quasi-static curve at the specimen's period).
+  const CurveDifference load = compare_curves(
+      force_angle_curve(Table::read_csv(mca_dir / "series.csv")),
+      force_angle_curve(Table::read_csv(fe_dir / "load_curve.csv")), 0.5 * s.comparison_angle_deg,
+      s.comparison_angle_deg);
+  j["load_curve"] = {
+      {"rule",
+       "mandrel force per unit thickness against the bending angle, linearly interpolated; "
+       "relative difference (MCA - FE)/FE at the comparison angle, and the largest |MCA - FE| "
+       "over the second half of the angle range divided by the FE force at the comparison angle"},
+      {"angle_deg", load.x_end},
+      {"mca_force_N_per_m", number(load.a_end)},
+      {"fe_force_N_per_m", number(load.b_end)},
+      {"relative_difference_at_angle", number(load.relative_difference_end)},
+      {"max_difference_over_force_at_angle", number(load.max_difference_over_end)},
+      {"samples", load.samples}};
   j["files"] = {{"fields", "fields.csv"}};
   return j;
 }

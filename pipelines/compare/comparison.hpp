@@ -8,6 +8,9 @@
 //    the FE periodic homogenisation;
 //  * multiscale: the initial bending stiffness of the heterogeneous MCA specimen against an FE
 //    homogeneous beam carrying the RVE's effective properties.
+//  * elastic-plastic state: the equivalent plastic strain maps, each solver's plastic-zone area
+//    fraction and their intersection over union (compare/plastic_zone.hpp); the load curves
+//    (mandrel force against bending angle) up to the comparison angle.
 // Every check carries its tolerance and why; the numbers are reported, never tuned for.
 #include <filesystem>
 #include <string>
@@ -32,13 +35,18 @@ struct BendingComparisonSettings {
   scene::InterfaceMetricSettings gradient_metric;  ///< the solvers' own interface-metric keys
   mixture::GradientRegion gradient_region;         ///< and the region they build from them
   std::size_t extremes = 5;
+  /// A grid point is plastic where the smoothed equivalent plastic strain exceeds this
+  /// (compare/plastic_zone.hpp).
+  double plastic_threshold = 2e-4;
+  double comparison_angle_deg = 3.5;  ///< the load curves are compared up to this angle
 };
 
 /// Compares the MCA state at the comparison angle (mca_dir/stress_at_comparison_angle.csv)
 /// with the FE bending run (fe_dir/grid.csv on its grid, fe_dir/samples.csv at the automaton
 /// centres, in the order of the MCA file) on the phase map both ran (`phase_map`, HDF5). Writes
-/// out_dir/fields.csv (grid, both smoothed fields, their difference, the mask) for the report's
-/// maps. Throws io::InputError on missing files.
+/// out_dir/fields.csv (grid, both smoothed fields, their difference, the mask; and both smoothed
+/// equivalent plastic strains when both solvers report one) for the report's maps. Throws
+/// io::InputError on missing files.
 nlohmann::json compare_bending(const std::filesystem::path& mca_dir,
                                const std::filesystem::path& fe_dir,
                                const std::filesystem::path& phase_map,

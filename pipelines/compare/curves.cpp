@@ -64,4 +64,54 @@ nlohmann::json to_json(const LinearFit& f, const std::string& slope_unit) {
           {"x_range", {f.x_min, f.x_max}}};
 }
 
+double interpolate(const Curve& c, double x) {
+  if (c.x.empty() || !(x >= c.x.front()) || !(x <= c.x.back())) return NAN;
+  const auto hi = std::lower_bound(c.x.begin(), c.x.end(), x);
+  const std::size_t k = std::size_t(hi - c.x.begin());
+  if (k == 0) return c.y[0];
+  const double x0 = c.x[k - 1], x1 = c.x[k];
+  const double t = x1 > x0 ? (x - x0) / (x1 - x0) : 1.0;
+  return c.y[k - 1] + t * (c.y[k] - c.y[k - 1]);
+}
+
+CurveDifference compare_curves(const Curve& a, const Curve& b, double x_min, double x_max,
+                               int samples) {
+  CurveDifference d;
+  d.x_end = x_max;
+  d.a_end = interpolate(a, x_max);
+  d.b_end = interpolate(b, x_max);
+  if (std::isfinite(d.a_end) && std::isfinite(d.b_end) && d.b_end != 0)
+    d.relative_difference_end = (d.a_end - d.b_end) / d.b_end;
+  double worst = 0;
+  int used = 0;
+  for (int k = 0; k < samples && std::isfinite(d.relative_difference_end); ++k) {
+    const double x = x_min + (x_max - x_min) * k / std::max(1, samples - 1);
+    const double ya = interpolate(a, x), yb = interpolate(b, x);
+    if (!std::isfinite(ya) || !std::isfinite(yb)) continue;
+    worst = std::max(worst, std::abs(ya - yb) / std::abs(d.b_end));
+    ++used;
+  }
+  d.samples = used;
+  if (used > 0) d.max_difference_over_end = worst;
+  return d;
+}
+
+Curve force_angle_curve(const Table& curve) {
+  const auto& angle = curve.column("bending_angle_deg");
+  const auto& force = curve.column("force_N_per_m");
+  std::vector<double> broken(curve.rows(), 0.0);
+  for (const char* c : {"broken_binder", "broken_tic", "broken_interface", "broken_transition"})
+    if (curve.has(c))
+      for (std::size_t k = 0; k < curve.rows(); ++k) broken[k] += curve.column(c)[k];
+  Curve c;
+  for (std::size_t k = 0; k < curve.rows(); ++k) {
+    if (broken[k] > 0) break;
+    if (!std::isfinite(angle[k]) || !std::isfinite(force[k])) continue;
+    if (!c.x.empty() && angle[k] <= c.x.back()) continue;  // keep x strictly increasing
+    c.x.push_back(angle[k]);
+    c.y.push_back(force[k]);
+  }
+  return c;
+}
+
 }  // namespace cermet::compare

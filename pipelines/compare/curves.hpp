@@ -6,6 +6,7 @@
 //    bending_angle_deg, deflection_um, force_N_per_m; broken_* where the solver breaks bonds);
 //  * hardening slope: axial stress against axial strain from a fraction of the final strain on
 //    (the FE RVE's rule, rve.slope_fit_start).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -35,5 +36,29 @@ LinearFit hardening_slope(const std::vector<double>& strain, const std::vector<d
                           double from_strain);
 
 nlohmann::json to_json(const LinearFit& f, const std::string& slope_unit);
+
+/// A sampled curve y(x) with increasing x.
+struct Curve {
+  std::vector<double> x, y;
+};
+/// y at x by linear interpolation; NaN outside [x_front, x_back].
+double interpolate(const Curve& c, double x);
+
+/// Two load curves on one abscissa window: b is the reference. The relative differences are
+/// (a − b)/b at the end of the window and, over `samples` equally spaced abscissae in
+/// [x_min, x_max], the largest |a − b| / |b(x_max)| (normalised by the end value, so that the
+/// small loads near the start do not dominate).
+struct CurveDifference {
+  double x_end = 0, a_end = NAN, b_end = NAN;
+  double relative_difference_end = NAN;
+  double max_difference_over_end = NAN;
+  int samples = 0;
+};
+CurveDifference compare_curves(const Curve& a, const Curve& b, double x_min, double x_max,
+                               int samples = 50);
+
+/// The mandrel force per unit thickness against the bending angle, up to (and excluding) the
+/// first broken bond (columns bending_angle_deg, force_N_per_m, broken_* where present).
+Curve force_angle_curve(const Table& curve);
 
 }  // namespace cermet::compare

@@ -76,6 +76,15 @@ void declare_pipeline_keys(io::ParameterSchema& s) {
          "Tolerance: RVE effective Young's modulus, |MCA / FE - 1|");
   s.real("compare.max_stiffness_difference", 0.05, 0.0, 10.0, "",
          "Tolerance: initial bending stiffness, |FE homogeneous beam / MCA - 1|");
+  s.real("compare.plastic_threshold", 2e-4, 0.0, 1.0, "",
+         "Smoothed equivalent plastic strain above which a grid point counts as plastic (a "
+         "tenth of the binder's yield strain)");
+  s.real("compare.min_plastic_iou", 0.5, 0.0, 1.0, "",
+         "Tolerance: intersection over union of the two solvers' plastic zones (compared region)");
+  s.real("compare.max_load_difference", 0.10, 0.0, 10.0, "",
+         "Tolerance: mandrel force at the comparison angle, |MCA / FE - 1|");
+  s.real("compare.max_hardening_slope_difference", 0.25, 0.0, 10.0, "",
+         "Tolerance: RVE hardening slope, |MCA / FE - 1|");
 }
 
 namespace {
@@ -175,6 +184,11 @@ Config read_config(const io::Parameters& p) {
   c.tolerances.min_gradient_ratio = p.real("compare.min_gradient_ratio");
   c.tolerances.max_modulus_difference = p.real("compare.max_modulus_difference");
   c.tolerances.max_stiffness_difference = p.real("compare.max_stiffness_difference");
+  c.tolerances.min_plastic_iou = p.real("compare.min_plastic_iou");
+  c.tolerances.max_load_difference = p.real("compare.max_load_difference");
+  c.tolerances.max_hardening_slope_difference = p.real("compare.max_hardening_slope_difference");
+  b.plastic_threshold = p.real("compare.plastic_threshold");
+  b.comparison_angle_deg = fixture.comparison_angle_deg;
   return c;
 }
 

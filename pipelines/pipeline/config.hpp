@@ -24,6 +24,9 @@ struct Tolerances {
   double min_gradient_ratio = 1.5;
   double max_modulus_difference = 0.05;
   double max_stiffness_difference = 0.05;
+  double min_plastic_iou = 0.5;
+  double max_load_difference = 0.10;
+  double max_hardening_slope_difference = 0.25;
 };
 
 struct Config {

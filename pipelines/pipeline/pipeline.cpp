@@ -373,6 +373,23 @@ StagePlan Driver::plan_compare() {
                                            s.value("pearson", NAN), ">=", tol.min_correlation,
                                            "the two maps put the highs and lows in the "
                                            "same places"));
+      const auto& plastic = bending[k]["plastic"];
+      if (plastic.is_object()) {
+        const auto iou = plastic["compared_region"]["intersection_over_union"];
+        checks.push_back(compare::make_check(
+            "plastic zone intersection over union, MCA vs FE, " + k,
+            iou.is_number() ? iou.get<double>() : NAN, ">=", tol.min_plastic_iou,
+            "both solvers yield in the same places: zones whose boundaries differ by about the "
+            "smoothing length on a zone a few smoothing lengths wide overlap by IoU ~0.5; "
+            "no plastic point in either solver leaves nothing to compare (fails)"));
+      }
+      const auto load = bending[k]["load_curve"]["relative_difference_at_angle"];
+      checks.push_back(compare::make_check(
+          "mandrel force at the comparison angle |MCA / FE - 1|, " + k,
+          load.is_number() ? std::abs(load.get<double>()) : NAN, "<=", tol.max_load_difference,
+          "the same map carries the same load: the RVE modulus check allows 5 % between the "
+          "solvers' elasticity, and the MCA's dynamic load rings about the quasi-static one by "
+          "up to ~6 % at the default speed (docs/theory/loading-rate.md)"));
     }
     results["bending"] = bending;
     if (bending.contains("narrow") && bending.contains("wide")) {
@@ -403,6 +420,14 @@ StagePlan Driver::plan_compare() {
             "RVE effective Young's modulus |MCA / FE - 1|, " + k,
             d.is_number() ? std::abs(d.get<double>()) : NAN, "<=", tol.max_modulus_difference,
             "the MCA reproduces the homogenised elastic response of the same window"));
+        const auto dh = rve[k]["hardening_slope_GPa"]["relative_difference"];
+        checks.push_back(compare::make_check(
+            "RVE hardening slope |MCA / FE - 1|, " + k,
+            dh.is_number() ? std::abs(dh.get<double>()) : NAN, "<=",
+            tol.max_hardening_slope_difference,
+            "the slope after yield is a small difference of stresses (a few GPa against a "
+            "modulus of ~300 GPa): the 5 % modulus tolerance and the MCA's yielding of whole "
+            "automata (a binder ligament yields in steps of one automaton) widen it to 25 %"));
       }
       if (rve.contains("narrow") && rve.contains("wide")) {
         const auto slope = [&](const char* k, const char* who) {

@@ -430,7 +430,7 @@ class BendingScenario : public Scenario {
     f << "# state at bending angle " << comparison_["bending_angle_deg"].get<double>()
       << " deg (bending.comparison_angle_deg)\n"
       << "x_ref_um,y_ref_um,x_um,y_um,sigma_int_MPa,sxx_MPa,syy_MPa,sxy_MPa,phase,tic_fraction,"
-         "particle_id\n"
+         "particle_id,eq_plastic_strain\n"
       << comparison_rows_;
   }
 
@@ -632,10 +632,11 @@ class BendingScenario : public Scenario {
     comparison_rows_.clear();
     char buf[256];
     for (std::size_t i = 0; i < a.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%.5f,%.5f,%.5f,%.5f,%.6g,%.6g,%.6g,%.6g,%d,%.4f,%d\n",
+      std::snprintf(buf, sizeof buf, "%.5f,%.5f,%.5f,%.5f,%.6g,%.6g,%.6g,%.6g,%d,%.4f,%d,%.6g\n",
                     a.ref_x[i] * 1e6, a.ref_y[i] * 1e6, (a.ref_x[i] + a.ux[i]) * 1e6,
                     (a.ref_y[i] + a.uy[i]) * 1e6, sigma[i] * 1e-6, a.sxx[i] * 1e-6, a.syy[i] * 1e-6,
-                    a.sxy[i] * 1e-6, int(a.phase[i]), double(a.tic_fraction[i]), a.particle[i]);
+                    a.sxy[i] * 1e-6, int(a.phase[i]), double(a.tic_fraction[i]), a.particle[i],
+                    a.eq_plastic_strain[i]);
       comparison_rows_ += buf;
     }
   }
@@ -733,23 +734,7 @@ void declare_bending_scenario_parameters(io::ParameterSchema& s) {
   scene::declare_interface_metric_parameters(s);
   s.real("bending.max_angle_deg", 20.0, 0.0, 90.0, "deg", "Stop at this bending angle", true);
   // The load points (docs/theory/load-points.md).
-  s.choice("bending.load_contact", "patch", {"patch", "pad", "automaton_penalty"},
-           "How the cylinders push the specimen: patch = a load patch of half-width "
-           "bending.patch_half_width_um spreading the load over the surface automata with a "
-           "cos^2 weight; pad = a Winkler pad of bending.pad_stiffness_GPa_per_um on the faces "
-           "of the surface automata; automaton_penalty = the previous rule (each overlapped "
-           "automaton, a disc of radius d/2, pushed with its own face stiffness)");
-  s.real("bending.patch_half_width_um", 3.0, 0.0, 1e3, "um",
-         "Half-width w of the load patch (weight cos^2(pi s / 2w), full width at half weight w)",
-         true);
-  s.real("bending.patch_stiffness_GPa", 300.0, 0.0, 1e5, "GPa",
-         "Normal stiffness of the load patch: force per unit thickness per penetration (N/m per "
-         "m)",
-         true);
-  s.real("bending.pad_stiffness_GPa_per_um", 30.0, 0.0, 1e4, "GPa/um",
-         "Winkler modulus of the cylinders' pads (bending.load_contact = pad; pressure per "
-         "penetration, a layer of modulus E and thickness t: E/t)",
-         true);
+  scene::declare_load_contact_parameters(s);
   s.real("bending.load_point_distance_um", 3.0, 0.0, 1e5, "um",
          "Plastic work of automata within this distance of a cylinder's surface is reported as "
          "the load points', the rest as the span's");

@@ -50,6 +50,27 @@ void declare_bending_parameters(io::ParameterSchema& s) {
          true);
 }
 
+void declare_load_contact_parameters(io::ParameterSchema& s) {
+  s.choice("bending.load_contact", "patch", {"patch", "pad", "automaton_penalty"},
+           "How the cylinders push the specimen: patch = a load patch of half-width "
+           "bending.patch_half_width_um spreading the load over the surface with a cos^2 weight "
+           "(MCA and FE alike); pad = a Winkler pad of bending.pad_stiffness_GPa_per_um on the "
+           "faces of the surface automata; automaton_penalty = the previous rule (each overlapped "
+           "automaton, a disc of radius d/2, pushed with its own face stiffness). With pad or "
+           "automaton_penalty the FE uses its penalty contact with the cylinders");
+  s.real("bending.patch_half_width_um", 3.0, 0.0, 1e3, "um",
+         "Half-width w of the load patch (weight cos^2(pi s / 2w), full width at half weight w)",
+         true);
+  s.real("bending.patch_stiffness_GPa", 300.0, 0.0, 1e5, "GPa",
+         "Normal stiffness of the load patch: force per unit thickness per penetration (N/m per "
+         "m)",
+         true);
+  s.real("bending.pad_stiffness_GPa_per_um", 30.0, 0.0, 1e4, "GPa/um",
+         "Winkler modulus of the cylinders' pads (bending.load_contact = pad; pressure per "
+         "penetration, a layer of modulus E and thickness t: E/t)",
+         true);
+}
+
 BendingFixture read_bending(const io::Parameters& p, const Specimen& sp) {
   BendingFixture b;
   b.span_m = p.real("bending.span_um") * 1e-6;

@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 // Scene geometry shared by the structure generator, the MCA solver and the FE module, so that
 // all three read the same keys: the specimen, the 2D model (plane stress / plane strain) and the
 // three-point-bending fixture (docs/theory/bending-test.md §1). Lengths are stored in SI (metres).
@@ -42,6 +43,17 @@ void declare_specimen_parameters(io::ParameterSchema& schema);
 Specimen read_specimen(const io::Parameters& params);
 
 void declare_bending_parameters(io::ParameterSchema& schema);
+/// The load points' law (bending.load_contact and its constants; docs/theory/load-points.md), read
+/// by both solvers so that they push the specimen alike.
+void declare_load_contact_parameters(io::ParameterSchema& schema);
+
+/// The weight of the load patch, ψ(s) = cos²(πs/2) for |s| < 1, 0 outside (s = t/w): C1, its
+/// integral over t is w, its full width at half weight w (docs/theory/load-points.md §2).
+inline double load_patch_weight(double s) {
+  if (!(s > -1.0 && s < 1.0)) return 0.0;
+  const double c = std::cos(1.5707963267948966 * s);
+  return c * c;
+}
 /// Checks the fixture fits the specimen (span < width, radii > 0); throws io::InputError.
 BendingFixture read_bending(const io::Parameters& params, const Specimen& specimen);
 
