@@ -5,6 +5,7 @@ add_library(cermet_mca
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp
+  src/load_program.cpp
   src/mass_scaling.cpp
   src/model.cpp
   src/parameters.cpp

@@ -7,6 +7,7 @@
 #include "cermet/io/parameters.hpp"
 #include "cermet/mca/model.hpp"
 #include "cermet/mca/run_scene.hpp"
+#include "cermet/mca/scenario.hpp"
 #include "cermet/mca/solver.hpp"
 #include "cermet/mixture/material_law.hpp"
 
@@ -18,6 +19,28 @@ inline io::Parameters scene_from_ini(const std::string& ini) {
   declare_scene_parameters(schema);
   return io::Parameters::parse(schema, ini, "test.ini");
 }
+
+/// A scene's model, scenario and solver, built as cermet-mca builds them and driven by the test.
+struct SceneRun {
+  explicit SceneRun(const io::Parameters& p)
+      : specimen(scene::read_specimen(p)),
+        cfg(read_mca_parameters(p)),
+        scenario(make_scenario(p, specimen)) {
+    ModelOptions mo;
+    mo.automaton_size_m = cfg.automaton_size_m;
+    model = std::make_unique<Model>(
+        build_model(prepare_phase_map(p).map, mixture::read_material_law(p), specimen, mo));
+    SolverSettings st = cfg.solver;
+    scenario->setup(*model, st);
+    solver = std::make_unique<Solver>(*model, st);
+    scenario->start(*solver);
+  }
+  scene::Specimen specimen;
+  RunConfig cfg;
+  std::unique_ptr<Scenario> scenario;
+  std::unique_ptr<Model> model;
+  std::unique_ptr<Solver> solver;
+};
 
 inline mixture::Material elastic_material(double E_Pa, double nu, double rho = 8000.0) {
   mixture::Material m;

@@ -22,27 +22,7 @@ cermet::io::Parameters scene(const std::string& ini) {
   return cermet::mca::test_support::scene_from_ini(ini);
 }
 
-/// A scene's model, scenario and solver, driven by the test.
-struct SceneRun {
-  explicit SceneRun(const cermet::io::Parameters& p)
-      : specimen(cermet::scene::read_specimen(p)),
-        cfg(read_mca_parameters(p)),
-        scenario(make_scenario(p, specimen)) {
-    ModelOptions mo;
-    mo.automaton_size_m = cfg.automaton_size_m;
-    model = std::make_unique<Model>(
-        build_model(prepare_phase_map(p).map, mx::read_material_law(p), specimen, mo));
-    SolverSettings st = cfg.solver;
-    scenario->setup(*model, st);
-    solver = std::make_unique<Solver>(*model, st);
-    scenario->start(*solver);
-  }
-  cermet::scene::Specimen specimen;
-  RunConfig cfg;
-  std::unique_ptr<Scenario> scenario;
-  std::unique_ptr<Model> model;
-  std::unique_ptr<Solver> solver;
-};
+using test_support::SceneRun;
 
 /// Sum of the per-automaton dissipation (the array another observer splits spatially).
 double summed_plastic_work(const Model& m) {

@@ -18,8 +18,10 @@
 #include <fstream>
 #include <optional>
 
+#include "cermet/io/errors.hpp"
 #include "cermet/mca/bending_gauges.hpp"
 #include "cermet/mca/interface_metrics.hpp"
+#include "cermet/mca/load_program.hpp"
 #include "cermet/mca/pictures.hpp"
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/scenarios.hpp"
@@ -63,6 +65,15 @@ class BendingScenario : public Scenario {
     max_kinetic_ratio_ = p.real("mca.mass_scaling_max_kinetic_ratio");
     snapshot_angles_deg_.push_back(fixture_.comparison_angle_deg);
     std::sort(snapshot_angles_deg_.begin(), snapshot_angles_deg_.end());
+    if (p.has("bending.program")) {
+      program_text_ = p.text("bending.program");
+      try {
+        steps_ = parse_load_program(program_text_, kProgramLimits);
+      } catch (const std::invalid_argument& e) {
+        p.fail("bending.program", e.what(), load_program_form(kProgramLimits, "deg"));
+      }
+      program_origin_ = p.origin("bending.program");
+    }
     snapshot_angles_deg_.erase(
         std::unique(snapshot_angles_deg_.begin(), snapshot_angles_deg_.end()),
         snapshot_angles_deg_.end());
@@ -131,6 +142,26 @@ class BendingScenario : public Scenario {
     beam_gauge_ = BeamDeflectionGauge(model, xc, fixture_.span_m);
     plastic_gauge_ = PlasticWorkGauge(mandrel_index_, 0.5 * (ymin + ymax), load_point_distance_m_);
     settings.load_ramp_time_s = fixture_.ramp_time_s;
+    if (!steps_.empty()) {
+      // Waypoints are bending angles; the program drives the mandrel travel, which starts at
+      // first contact (the mandrel is placed touching): f = (L/2)·tan(α/2). With the
+      // quasi-static start the specimen moves at V from t = 0, and so does the mandrel.
+      std::vector<VelocityProgram::Step> travel = steps_;
+      for (auto& st : travel)
+        if (st.kind == VelocityProgram::Step::Kind::Move)
+          st.value = fixture_.deflection_m(st.value * kDeg);
+      try {
+        program_ = std::make_shared<VelocityProgram>(VelocityProgram::from_steps(
+            travel, fixture_.velocity_m_per_s, fixture_.ramp_time_s, quasi_static_start_));
+      } catch (const std::invalid_argument& e) {
+        throw io::InputError(io::input_message(
+            program_origin_, "bending.program", e.what(),
+            load_program_form(kProgramLimits, "deg") +
+                "; each waypoint different from the one before, every move at least as long as "
+                "its transitions (bending.ramp_time_us) need"));
+      }
+      settings.velocity_program = program_;
+    }
     if (quasi_static_start_) start_with_beam_velocity_field(model, xc, 0.5 * (ymin + ymax));
     if (fixture_.friction_coefficient > 0) {
       settings.effects.friction = true;
@@ -139,6 +170,7 @@ class BendingScenario : public Scenario {
   }
 
   double expected_duration_s(const Solver&) const override {
+    if (program_) return program_->end_time_s();
     // Until the angle limit (the run usually stops earlier, at failure).
     return fixture_.deflection_m(max_angle_rad_) / fixture_.velocity_m_per_s +
            0.5 * fixture_.ramp_time_s;
@@ -169,6 +201,15 @@ class BendingScenario : public Scenario {
     tally_.update(s.model(), s.breaks());
     const double sn =
         fixture_.flexural_stress_Pa(force_, specimen_.height_m) / normalising_stress_Pa_;
+    // With a load program the rules (strength, critical angle, failure, fracture energy, slopes)
+    // act on virgin loading only: the angle as large as it has ever been. Unloading and
+    // reloading below it are in series.csv, not in the rules' curves (load-programs.md §3).
+    const bool virgin = !program_ || alpha_ >= max_alpha_;
+    max_alpha_ = std::max(max_alpha_, alpha_);
+    if (!virgin) {
+      plastic_now_ = plastic;
+      return row(f, alpha_beam, w, m.contacts, sn, plastic);
+    }
     // Fracture energy: trapezoid of σ_f/σ_t over α in degrees, until failure.
     if (!failed_ && !curve_.empty())
       energy_ += 0.5 * (sn + curve_.back().second) * (alpha_ - curve_.back().first) / kDeg;
@@ -216,26 +257,20 @@ class BendingScenario : public Scenario {
     plastic_now_ = plastic;
     if (!comparison_captured_ && alpha_ >= fixture_.comparison_angle_deg * kDeg)
       capture_comparison(s);
-    return {f * 1e6,
-            alpha_ / kDeg,
-            force_,
-            sn,
-            double(m.contacts),
-            w * 1e6,
-            alpha_beam / kDeg,
-            plastic.near_mandrel_J_per_m,
-            plastic.near_supports_J_per_m,
-            plastic.span_J_per_m};
+    return row(f, alpha_beam, w, m.contacts, sn, plastic);
   }
 
-  double progress(const Solver&) const override {
-    return failed_ ? 1.0 : std::min(1.0, alpha_ / max_angle_rad_);
+  double progress(const Solver& s) const override {
+    if (failed_) return 1.0;
+    if (program_) return std::min(1.0, s.time_s() / program_->end_time_s());
+    return std::min(1.0, alpha_ / max_angle_rad_);
   }
   /// Done at failure — but not before the comparison angle, whose state the MCA–FE comparison and
   /// the interface metrics need (a weak specimen may fail earlier; the few extra degrees are
-  /// cheap).
-  bool finished(const Solver&) const override {
-    return (failed_ && comparison_captured_) || alpha_ >= max_angle_rad_;
+  /// cheap). A load program ends the run when it ends.
+  bool finished(const Solver& s) const override {
+    return (failed_ && comparison_captured_) || alpha_ >= max_angle_rad_ ||
+           (program_ && s.time_s() >= program_->end_time_s());
   }
 
   std::string status(const Solver& s) const override {
@@ -407,6 +442,9 @@ class BendingScenario : public Scenario {
         {"load_jump", load_jump()},
         {"load_contact", contact_json()},
         {"fixture", scene::to_json(fixture_)},
+        {"program", program_ ? program_summary(*program_, program_text_,
+                                               "bending_angle_waypoints_deg", waypoints_deg())
+                             : nlohmann::json(nullptr)},
         {"comparison_state", comparison_},
     };
   }
@@ -435,6 +473,27 @@ class BendingScenario : public Scenario {
   }
 
  private:
+  /// A row of series.csv (the order of columns()) at the current angle and force.
+  std::vector<double> row(double travel_m, double alpha_beam, double beam_m, long contacts,
+                          double sn, const PlasticWorkSplit& plastic) const {
+    return {travel_m * 1e6,
+            alpha_ / kDeg,
+            force_,
+            sn,
+            double(contacts),
+            beam_m * 1e6,
+            alpha_beam / kDeg,
+            plastic.near_mandrel_J_per_m,
+            plastic.near_supports_J_per_m,
+            plastic.span_J_per_m};
+  }
+  std::vector<double> waypoints_deg() const {
+    std::vector<double> out;
+    for (const auto& st : steps_)
+      if (st.kind == VelocityProgram::Step::Kind::Move) out.push_back(st.value);
+    return out;
+  }
+
   struct KineticRatios {
     double max_loading = -1, max_loading_angle_deg = 0, max_after = -1;
     bool defined = false;
@@ -668,6 +727,11 @@ class BendingScenario : public Scenario {
     }
   }
 
+  static constexpr LoadProgramLimits kProgramLimits{0.0, 90.0};
+  std::string program_text_, program_origin_;
+  std::vector<VelocityProgram::Step> steps_;  ///< waypoints in degrees
+  std::shared_ptr<VelocityProgram> program_;  ///< in mandrel travel
+  double max_alpha_ = 0;
   bool quasi_static_start_ = true;
   bool comparison_captured_ = false, stress_map_written_ = false;
   std::string interface_kind_;
@@ -732,6 +796,12 @@ void declare_bending_scenario_parameters(io::ParameterSchema& s) {
          "Window of the load average the strength, critical-angle and failure rules act on");
   scene::declare_interface_metric_parameters(s);
   s.real("bending.max_angle_deg", 20.0, 0.0, 90.0, "deg", "Stop at this bending angle", true);
+  s.text("bending.program", "",
+         "Load program (docs/theory/load-programs.md): bending angles visited in turn at "
+         "bending.velocity_m_per_s, holds and repeats, e.g. '2, 1, hold 0.5 us, 3'; reversals, "
+         "stops and starts take bending.ramp_time_us (half-cosine; 0: at once); the run ends "
+         "with the program (or at bending.max_angle_deg, or failure); absent: monotonic")
+      .optional();
   // The load points (docs/theory/load-points.md).
   s.choice("bending.load_contact", "patch", {"patch", "pad", "automaton_penalty"},
            "How the cylinders push the specimen: patch = a load patch of half-width "

@@ -8,6 +8,7 @@
 
 #include "cermet/io/errors.hpp"
 
+#include "cermet/mca/load_program.hpp"
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/scenarios.hpp"
 #include "cermet/mca/uniaxial.hpp"
@@ -26,10 +27,20 @@ class UniaxialScenario : public Scenario {
         max_strain_(p.real("uniaxial.max_strain")),
         ramp_s_(p.real("uniaxial.ramp_time_ns") * 1e-9),
         failure_drop_(p.real("uniaxial.failure_drop")) {
-    if (p.has("uniaxial.program")) {
-      waypoints_ = p.real_list("uniaxial.program");
-      program_origin_ = p.origin("uniaxial.program");
+    if (!p.has("uniaxial.program")) return;
+    program_text_ = p.text("uniaxial.program");
+    try {
+      steps_ = parse_load_program(program_text_, kProgramLimits);
+    } catch (const std::invalid_argument& e) {
+      p.fail("uniaxial.program", e.what(), load_program_form(kProgramLimits, "(grip strain)"));
     }
+    // The grips are automata with mass: a jump of their speed after the start (a stop, restart or
+    // reversal without transition) gives or takes their kinetic energy outside the work the
+    // ledger books (docs/theory/load-programs.md §4).
+    if (!(ramp_s_ > 0))
+      p.fail("uniaxial.ramp_time_ns", "0 with uniaxial.program (its transitions need a time)",
+             "(0, 1e9] ns with uniaxial.program; 0 only for the constant-rate test");
+    program_origin_ = p.origin("uniaxial.program");
   }
 
   std::string name() const override {
@@ -42,17 +53,18 @@ class UniaxialScenario : public Scenario {
     double xmin = 1e300, xmax = -1e300;
     for (double x : model.automata.ref_x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
     length_m_ = xmax - xmin;
-    if (waypoints_.empty()) return;
+    if (steps_.empty()) return;
     // Grip strain = change of the grips' distance over the distance of the outermost automata;
-    // each grip moves at half the separation speed (docs/theory/plastic-dissipation.md §6).
+    // each grip moves at half the separation speed (docs/theory/load-programs.md §2).
     try {
       program_ = std::make_shared<VelocityProgram>(
-          VelocityProgram::from_waypoints(waypoints_, velocity_ / length_m_, ramp_s_));
+          VelocityProgram::from_steps(steps_, velocity_ / length_m_, ramp_s_));
     } catch (const std::invalid_argument& e) {
       throw io::InputError(io::input_message(
           program_origin_, "uniaxial.program", e.what(),
-          "grip strains in [-1, 1], each different from the one before, every move at least as "
-          "long as its transitions (uniaxial.ramp_time_ns) need"));
+          load_program_form(kProgramLimits, "(grip strain)") +
+              "; each waypoint different from the one before, every move at least as long as "
+              "its transitions (uniaxial.ramp_time_ns) need"));
     }
     settings.velocity_program = program_;
   }
@@ -136,17 +148,15 @@ class UniaxialScenario : public Scenario {
  private:
   nlohmann::json program_json() const {
     if (!program_) return nullptr;
-    nlohmann::json times = nlohmann::json::array();
-    for (double t : program_->waypoint_times_s()) times.push_back(t * 1e6);
-    return {{"grip_strain_waypoints", program_->waypoints()},
-            {"waypoint_times_us", times},
-            {"end_time_us", program_->end_time_s() * 1e6}};
+    return program_summary(*program_, program_text_, "grip_strain_waypoints",
+                           program_->waypoints());
   }
 
   bool tension_;
   double velocity_, grip_width_m_, max_strain_, ramp_s_, failure_drop_;
-  std::vector<double> waypoints_;
-  std::string program_origin_;
+  static constexpr LoadProgramLimits kProgramLimits{-1.0, 1.0};
+  std::string program_text_, program_origin_;
+  std::vector<VelocityProgram::Step> steps_;
   std::shared_ptr<VelocityProgram> program_;
   double length_m_ = 0;
   long left_grip_ = -1, right_grip_ = -1;
@@ -259,11 +269,12 @@ void declare_uniaxial_parameters(io::ParameterSchema& s) {
   s.real("uniaxial.grip_width_um", 0.3, 0.0, 1e4, "um", "Width of each grip zone", true);
   s.real("uniaxial.max_strain", 0.02, 0.0, 1.0, "",
          "Stop at this axial gauge strain (constant rate; not used with uniaxial.program)", true);
-  s.real_list("uniaxial.program", "", -1.0, 1.0, "",
-              "Load-unload-reload: grip strains (grip distance change over the length between "
-              "the outermost automata, positive in the mode's sense) visited in turn at "
-              "uniaxial.velocity_m_per_s, e.g. 0.01, 0.008, 0.02; reversals and the start and "
-              "stop take uniaxial.ramp_time_ns (half-cosine); absent: constant rate")
+  s.text("uniaxial.program", "",
+         "Load program (docs/theory/load-programs.md): grip strains (grip distance change over "
+         "the length between the outermost automata, positive in the mode's sense) visited in "
+         "turn at uniaxial.velocity_m_per_s, holds and repeats, e.g. '0.01, hold 200 ns, 0.0082, "
+         "repeat 3'; reversals, stops and starts take uniaxial.ramp_time_ns (half-cosine); "
+         "absent: constant rate to uniaxial.max_strain")
       .optional();
   s.real("uniaxial.ramp_time_ns", 20.0, 0.0, 1e9, "ns", "Half-cosine ramp of the grip speed");
   s.real("uniaxial.failure_drop", 0.5, 0.0, 1.0, "",

@@ -301,6 +301,15 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
   }
   grip_fx_.assign(prescribed_.size(), 0.0);
   grip_fy_.assign(prescribed_.size(), 0.0);
+  // A step load (no ramp, or a program that starts at full speed): the prescribed components
+  // move at λ(0)·v from t = 0. The kinetic energy that gives the grips is energy put in — it
+  // enters the initial energy below — not energy the scheme created (docs/theory/integration.md
+  // §4). With a ramp λ(0) = 0 and nothing changes.
+  if (const double lf0 = load_factor(); lf0 != 0.0)
+    for (const std::uint32_t i : prescribed_) {
+      if (a.motion[i] & kPrescribedX) a.vx[i] = a.prescribed_vx[i] * lf0;
+      if (a.motion[i] & kPrescribedY) a.vy[i] = a.prescribed_vy[i] * lf0;
+    }
   refresh_tensors();
   energy_.initial = 0;
   update_energy();

@@ -26,51 +26,97 @@ double piece_integral(const VelocityProgram::Piece& p, double tau) {
 
 VelocityProgram VelocityProgram::from_waypoints(const std::vector<double>& waypoints,
                                                 double rate_per_s, double ramp_s) {
-  if (waypoints.empty()) throw std::invalid_argument("no waypoint");
+  std::vector<Step> steps;
+  for (double w : waypoints) steps.push_back({Step::Kind::Move, w});
+  return from_steps(steps, rate_per_s, ramp_s);
+}
+
+VelocityProgram VelocityProgram::from_steps(const std::vector<Step>& steps, double rate_per_s,
+                                            double ramp_s, bool start_in_motion) {
   if (!(rate_per_s > 0)) throw std::invalid_argument("the rate is not positive");
   VelocityProgram prog;
-  prog.waypoints_ = waypoints;
   prog.rate_per_s_ = rate_per_s;
-  const std::size_t n = waypoints.size();
-  std::vector<double> dir(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double from = k == 0 ? 0.0 : waypoints[k - 1];
-    if (waypoints[k] == from)
-      throw std::invalid_argument("waypoint " + std::to_string(k + 1) + " (" +
-                                  number(waypoints[k]) + ") repeats the point before it");
-    dir[k] = waypoints[k] > from ? 1.0 : -1.0;
+  // The moves, and whether each starts from rest / ends at rest (first, last, or next to a hold).
+  struct Move {
+    double from = 0, to = 0, dir = 0;
+    bool rest_before = false, rest_after = false;
+    double hold_before_s = 0;  ///< holds between the previous move (or the start) and this one
+  };
+  std::vector<Move> moves;
+  double held_s = 0;
+  bool hold_pending = false;
+  for (const Step& s : steps) {
+    if (s.kind == Step::Kind::Hold) {
+      if (!(s.value > 0)) throw std::invalid_argument("a hold is not positive");
+      held_s += s.value;
+      hold_pending = true;
+      continue;
+    }
+    Move m;
+    m.from = moves.empty() ? 0.0 : moves.back().to;
+    m.to = s.value;
+    m.rest_before = moves.empty() || hold_pending;
+    m.hold_before_s = held_s;
+    if (!moves.empty() && hold_pending) moves.back().rest_after = true;
+    if (m.to == m.from)
+      throw std::invalid_argument("waypoint " + std::to_string(moves.size() + 1) + " (" +
+                                  number(m.to) + ") repeats the point before it");
+    m.dir = m.to > m.from ? 1.0 : -1.0;
+    moves.push_back(m);
+    prog.waypoints_.push_back(m.to);
+    held_s = 0;
+    hold_pending = false;
   }
+  if (moves.empty()) throw std::invalid_argument("no waypoint");
+  moves.back().rest_after = true;
+  const double final_hold_s = held_s;
   // Coordinate covered by each half of a transition: a start or stop ramp T/2, each half of a
   // reversal T/π (f = ±cos(π·τ) over [0, T]: the extreme is at τ = 1/2).
   const double ramp_move = rate_per_s * ramp_s / 2.0, reversal_move = rate_per_s * ramp_s / M_PI;
-  const auto reverses_at = [&](std::size_t k) { return k + 1 < n && dir[k + 1] != dir[k]; };
+  const std::size_t n = moves.size();
+  const auto reverses_at = [&](std::size_t k) {
+    return !moves[k].rest_after && k + 1 < n && moves[k + 1].dir != moves[k].dir;
+  };
   double t = 0;
   const auto add = [&](double duration, double from, double to) {
     if (duration > 0) prog.pieces_.push_back({t, t + duration, from, to});
     t += duration;
   };
-  add(ramp_s, 0.0, dir[0]);
+  const auto hold = [&](double duration) {
+    if (duration > 0) prog.holds_.push_back({t, t + duration});
+    t += duration;
+  };
   for (std::size_t k = 0; k < n; ++k) {
-    const double from = k == 0 ? 0.0 : waypoints[k - 1];
-    const double lead = k == 0 ? ramp_move : (reverses_at(k - 1) ? reversal_move : 0.0);
-    const double trail = k + 1 == n ? ramp_move : (reverses_at(k) ? reversal_move : 0.0);
-    const double move = std::abs(waypoints[k] - from);
+    const Move& m = moves[k];
+    // In motion from t = 0: the first move, with no hold before it, when start_in_motion.
+    const bool moving_start = start_in_motion && k == 0 && !(m.hold_before_s > 0);
+    if (m.rest_before) {
+      hold(m.hold_before_s);
+      if (!moving_start) add(ramp_s, 0.0, m.dir);
+    }
+    const double lead = moving_start    ? 0.0
+                        : m.rest_before ? ramp_move
+                                        : (reverses_at(k - 1) ? reversal_move : 0.0);
+    const double trail = m.rest_after ? ramp_move : (reverses_at(k) ? reversal_move : 0.0);
+    const double move = std::abs(m.to - m.from);
     double steady = move - lead - trail;
     if (steady < -1e-12 * move)
-      throw std::invalid_argument("the move from " + number(from) + " to " + number(waypoints[k]) +
+      throw std::invalid_argument("the move from " + number(m.from) + " to " + number(m.to) +
                                   " is " + number(move) + ", shorter than its transitions need (" +
                                   number(lead + trail) + " at this rate and ramp time)");
-    add(std::max(0.0, steady) / rate_per_s, dir[k], dir[k]);
-    if (k + 1 == n) {
-      add(ramp_s, dir[k], 0.0);
+    add(std::max(0.0, steady) / rate_per_s, m.dir, m.dir);
+    if (m.rest_after) {
+      add(ramp_s, m.dir, 0.0);
       prog.waypoint_times_s_.push_back(t);
     } else if (reverses_at(k)) {
       prog.waypoint_times_s_.push_back(t + 0.5 * ramp_s);
-      add(ramp_s, dir[k], dir[k + 1]);
+      add(ramp_s, m.dir, moves[k + 1].dir);
     } else {
       prog.waypoint_times_s_.push_back(t);
     }
   }
+  hold(final_hold_s);
+  prog.end_s_ = t;
   return prog;
 }
 
