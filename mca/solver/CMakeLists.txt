@@ -16,6 +16,7 @@ add_library(cermet_mca
   src/scenario_uniaxial.cpp
   src/snapshot_writer.cpp
   src/solver.cpp
+  src/stability.cpp
   src/stages/lattice_kernels.cpp
   src/stages/lattice_runs.cpp
   src/state.cpp

@@ -8,13 +8,18 @@ cermet_add_gtest(test_mca_physics
   # OpenMP waits would fight over the two cores (measured 149 s instead of 9 s when loaded).
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
-# Load programs: program text, holds, load-hold-unload and bending unload, step loads, and the
-# stability limits the scene schema enforces.
+# Load programs: program text, holds, load-hold-unload and bending unload, step loads.
 cermet_add_gtest(test_mca_load_programs
   SOURCES test_load_programs.cpp
   LIBS cermet_mca
   LABELS unit mca
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The time step's stability limit and the scenes the solver refuses.
+cermet_add_gtest(test_mca_stability
+  SOURCES test_stability.cpp
+  LIBS cermet_mca
+  LABELS unit mca)
 
 cermet_add_gtest(test_mca_wavefront
   SOURCES test_wavefront.cpp

@@ -70,6 +70,25 @@ TEST(McaCli, BadUniaxialProgramsAreInputErrorsNamingTheKey) {
   }
 }
 
+TEST(McaCli, BadBendingProgramsAreInputErrorsNamingTheKey) {
+  // A repeated waypoint, an angle outside [0, 90], a hold without unit, a word: exit 2, one line
+  // naming bending.program and the range, nothing written.
+  int k = 0;
+  for (const char* program : {"2,2", "2,100", "2,hold 5", "2,unload"}) {
+    const fs::path out = scratch("mca_bprogram_" + std::to_string(k));
+    const auto r = run(kBin,
+                       "--scene " + (kScenes / "three_point_bending.ini").string() +
+                           " --set mca.automaton_size_um=1 --set \"bending.program=" + program +
+                           "\" --out " + out.string(),
+                       "bprogram_" + std::to_string(k++));
+    EXPECT_EQ(r.exit_code, 2) << program;
+    ASSERT_EQ(r.stderr_lines.size(), 1u) << program;
+    EXPECT_NE(r.stderr_lines[0].find("bending.program"), std::string::npos) << r.stderr_lines[0];
+    EXPECT_NE(r.stderr_lines[0].find("[0, 90]"), std::string::npos) << r.stderr_lines[0];
+    EXPECT_TRUE(empty_or_absent(out)) << program;
+  }
+}
+
 TEST(McaCli, UnknownKeyIsAnInputErrorAndWritesNothing) {
   const fs::path out = scratch("mca_badkey");
   const auto r = run(kBin,
@@ -107,17 +126,85 @@ TEST(McaCli, MissingPhaseMapFileIsAnInputError) {
   EXPECT_TRUE(empty_or_absent(out));
 }
 
-TEST(McaCli, TimeStepAboveTheStabilityLimitExitsWith3) {
+TEST(McaCli, TimeStepAboveTheStabilityLimitIsAnInputError) {
   const fs::path out = scratch("mca_dt");
-  // Five times the default safety factor 0.25.
+  // Five times the default safety factor 0.25: beyond the schema's range for any material.
   const auto r = run(kBin,
                      "--scene " + (kScenes / "patch_test.ini").string() +
                          " --set mca.time_step_safety=1.25 --out " + out.string(),
                      "dt");
-  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.exit_code, 2);
   ASSERT_EQ(r.stderr_lines.size(), 1u);
-  EXPECT_NE(r.stderr_lines[0].find("time step too large"), std::string::npos);
+  EXPECT_NE(r.stderr_lines[0].find("mca.time_step_safety"), std::string::npos);
+  EXPECT_NE(r.stderr_lines[0].find("(0, 1]"), std::string::npos) << r.stderr_lines[0];
   EXPECT_TRUE(empty_or_absent(out));
+}
+
+TEST(McaCli, TimeStepAboveTheMaterialsSpinLimitIsAnInputError) {
+  // The composite at d = 0.1 um with k = 0.64 blew up at step 46 (exit 3) while the schema said
+  // "stable below 0.65": TiC's spin mode limits k to 0.602, of which a scene may use 0.9
+  // (docs/theory/integration.md section 2). Now it is refused before the first step; 0.54 runs.
+  const fs::path out = scratch("mca_dt_tic");
+  const std::string scene = "--scene " + (kScenes / "three_point_bending.ini").string() +
+                            " --set mca.automaton_size_um=0.1 --set output.snapshots=0"
+                            " --set specimen.width_um=40 --set specimen.height_um=8"
+                            " --set bending.span_um=36 --set bending.support_radius_um=3"
+                            " --set bending.mandrel_radius_um=3";
+  const auto r =
+      run(kBin, scene + " --set mca.time_step_safety=0.64 --out " + out.string(), "dt_tic");
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.stderr_lines.size(), 1u);
+  EXPECT_NE(r.stderr_lines[0].find("mca.time_step_safety"), std::string::npos);
+  EXPECT_NE(r.stderr_lines[0].find("(0, 0.5422]"), std::string::npos) << r.stderr_lines[0];
+  EXPECT_TRUE(empty_or_absent(out));
+  const fs::path ok = scratch("mca_dt_tic_ok");
+  EXPECT_EQ(
+      run(kBin,
+          scene + " --set mca.time_step_safety=0.54 --set mca.max_steps=60 --out " + ok.string(),
+          "dt_tic_ok")
+          .exit_code,
+      0);
+}
+
+TEST(McaCli, NearIncompressiblePlaneStrainIsAnInputError) {
+  // Plane strain with nu = 0.49 or 0.499 blew up at every k tried (0.25 down to 0.02, at the same
+  // simulated time: not a time-step instability) with a message blaming the time step. Now the
+  // material is refused up front, naming its file, the key and the reason.
+  const std::string nicr = read_file(fs::path(CERMET_TEST_DATA_DIR) / "materials" / "NiCr.ini");
+  int k = 0;
+  for (const char* nu : {"0.49", "0.499"}) {
+    const fs::path dir = scratch("mca_nu_" + std::to_string(k));
+    fs::create_directories(dir);
+    std::string text = nicr;
+    text.replace(text.find("poisson_ratio = 0.30"), 20, std::string("poisson_ratio = ") + nu);
+    std::ofstream(dir / "binder.ini") << text;
+    const fs::path out = dir / "out";
+    const auto r = run(kBin,
+                       "--scene " + (kScenes / "uniaxial_tension.ini").string() +
+                           " --set specimen.plane=plane_strain --set materials.binder=" +
+                           (dir / "binder.ini").string() + " --out " + out.string(),
+                       "nu_" + std::to_string(k++));
+    EXPECT_EQ(r.exit_code, 2) << nu;
+    ASSERT_EQ(r.stderr_lines.size(), 1u) << nu;
+    EXPECT_NE(r.stderr_lines[0].find("binder.ini: material.poisson_ratio"), std::string::npos)
+        << r.stderr_lines[0];
+    EXPECT_NE(r.stderr_lines[0].find("near-incompressible"), std::string::npos);
+    EXPECT_TRUE(empty_or_absent(out)) << nu;
+  }
+}
+
+TEST(McaCli, StepLoadRuns) {
+  // uniaxial.ramp_time_ns = 0: the grips' kinetic energy is energy put in; before, the energy
+  // guard stopped this at step 6 as a blow-up (exit 3).
+  const fs::path out = scratch("mca_step");
+  const auto r = run(kBin,
+                     "--scene " + (kScenes / "uniaxial_tension.ini").string() +
+                         " --set uniaxial.ramp_time_ns=0 --set uniaxial.max_strain=0.003 "
+                         "--set output.snapshots=0 --out " +
+                         out.string(),
+                     "step");
+  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.back());
+  EXPECT_EQ(summary(out)["status"], "complete");
 }
 
 // A small homogeneous beam on the shipped bending scene's fixture (docs/theory/load-points.md).
@@ -155,6 +242,50 @@ TEST(McaCli, BendingReportsTheBeamAndTheLoadPoints) {
   EXPECT_TRUE(res["load_linearity"].is_null());  // the run did not reach 1 deg
 }
 
+TEST(McaCli, BendingProgramUnloadsHoldsAndReloads) {
+  // Load to 0.6 deg, unload to 0.2, rest, reload to 0.8 (docs/theory/load-programs.md): the run
+  // ends with the program, summary.json gives the waypoints' times and the hold, and series.csv
+  // goes down to the unloading waypoint and up to the last.
+  const fs::path out = scratch("mca_bprogram_run");
+  const auto r = run(kBin,
+                     small_bending("--set bending.max_angle_deg=5 --set bending.ramp_time_us=0.005 "
+                                   "--set \"bending.program=0.6, 0.2, hold 0.05 us, 0.8\" --out " +
+                                   out.string()),
+                     "bprogram_run");
+  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.back());
+  const auto s = summary(out);
+  const auto& prog = s["results"]["program"];
+  ASSERT_EQ(prog["waypoint_times_us"].size(), 3u);
+  ASSERT_EQ(prog["holds_us"].size(), 1u);
+  EXPECT_EQ(prog["bending_angle_waypoints_deg"][1].get<double>(), 0.2);
+  // The hold lasts what it says (μs, round-off).
+  EXPECT_NEAR(prog["holds_us"][0][1].get<double>() - prog["holds_us"][0][0].get<double>(), 0.05,
+              1e-9);
+  std::istringstream csv(read_file(out / "series.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int column = 0;
+  for (std::size_t pos = 0; line.substr(pos, 18) != "bending_angle_deg,"; ++column)
+    pos = line.find(',', pos) + 1;
+  double first_max = 0, low_after = 1e9, last = 0;
+  bool turned = false;
+  while (std::getline(csv, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int c = 0; c <= column; ++c) std::getline(cells, cell, ',');
+    const double alpha = std::stod(cell);
+    if (!turned && alpha < first_max - 0.05) turned = true;
+    if (!turned) first_max = std::max(first_max, alpha);
+    if (turned) low_after = std::min(low_after, alpha);
+    last = alpha;
+  }
+  // The waypoints are reached to the series' sampling: 400 rows over ~0.11 us at 4 m/s are
+  // ~1.1 nm of mandrel travel apart, and 0.01 deg is 2.3 nm on this 26 um span.
+  EXPECT_NEAR(first_max, 0.6, 0.01);
+  EXPECT_NEAR(low_after, 0.2, 0.01);
+  EXPECT_NEAR(last, 0.8, 0.01);
+}
+
 TEST(McaCli, LoadPatchKeysAreChecked) {
   const fs::path out = scratch("mca_patch_width");
   auto r = run(kBin, small_bending("--set bending.patch_half_width_um=0 --out " + out.string()),
@@ -186,7 +317,7 @@ TEST(McaCli, AFailedRunLeavesAnEarlierSummaryUntouchedOrAbsent) {
                     " --set mca.time_step_safety=1.25 --out " + out.string(),
                 "rerun2")
                 .exit_code,
-            3);
+            2);
   EXPECT_EQ(read_file(out / "summary.json"), before);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().rfind(".staging", 0), std::string::npos);

@@ -1,13 +1,16 @@
 #include "cermet/mca/parameters.hpp"
 
+#include "cermet/mca/stability.hpp"
+
 namespace cermet::mca {
 
 void declare_mca_parameters(io::ParameterSchema& s) {
   declare_effects_parameters(s);
   s.real("mca.automaton_size_um", 0.3, 0.0, 100.0, "um",
          "Automaton size d (paper: 0.1-0.3 um for fidelity)", true);
-  s.real("mca.time_step_safety", 0.25, 0.0, 10.0, "",
-         "k in dt = k d / c_max; stable below 0.65 (docs/theory/integration.md section 2), "
+  s.real("mca.time_step_safety", 0.25, 0.0, kMaxSafety, "",
+         "k in dt = k d / c_max; the run also refuses k above 0.9 x the spin mode's limit of its "
+         "materials (0.54 with TiC, 0.63 for NiCr alone; docs/theory/integration.md section 2); "
          "energy-tested default 0.25",
          true);
   declare_mass_scaling_parameters(s);
@@ -37,6 +40,7 @@ RunConfig read_mca_parameters(const io::Parameters& p) {
   RunConfig c;
   c.solver.effects = read_effects(p);
   c.solver.time_step_safety = p.real("mca.time_step_safety");
+  c.time_step_safety_origin = p.origin("mca.time_step_safety");
   c.solver.damping_per_s = p.real("mca.damping_per_us") * 1e6;
   c.solver.friction_coefficient = p.real("mca.friction");
   c.solver.contact_skin = p.real("mca.contact_skin");

@@ -8,6 +8,7 @@
 
 #include "cermet/io/progress.hpp"
 #include "cermet/mca/snapshot_writer.hpp"
+#include "cermet/mca/stability.hpp"
 #include "cermet/mixture/pair_strength.hpp"
 
 namespace cermet::mca {
@@ -51,6 +52,8 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   // After the setup (which may set the initial motion), before the solver (which takes dt and
   // the initial energy from the masses): docs/theory/mass-scaling.md.
   const MassScalingReport mass_scaling = apply_mass_scaling(model, config.mass_scaling);
+  // With the masses the solver will use: an input error before anything runs or is written.
+  check_time_step_safety(model, settings.time_step_safety, config.time_step_safety_origin);
   Solver solver(model, settings);
   scenario.start(solver);
 

@@ -7,6 +7,7 @@
 #include "cermet/io/summary.hpp"
 #include "cermet/mca/parameters.hpp"
 #include "cermet/mca/scenario.hpp"
+#include "cermet/mca/stability.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 #include "cermet/structure/scene_structure.hpp"
@@ -53,6 +54,8 @@ nlohmann::json run_scene(const io::Parameters& p, const std::filesystem::path& o
   const auto wall_start = std::chrono::steady_clock::now();
   const scene::Specimen specimen = scene::read_specimen(p);
   const mixture::MaterialLaw law = mixture::read_material_law(p);
+  check_plane_strain_poisson(law, specimen.plane, p.path("materials.binder").string(),
+                             p.path("materials.ceramic").string());
   const RunConfig cfg = read_mca_parameters(p);
   auto scenario = make_scenario(p, specimen);
   PreparedMap prepared = prepare_phase_map(p);

@@ -4,6 +4,7 @@
 // σ_mean increments from the current step's side strains, option (b) — the lagged form is
 // unconditionally unstable).
 #include "cermet/mca/solver.hpp"
+#include "cermet/mca/stability.hpp"
 #include "cermet/mca/wavefront.hpp"
 #include "stages/lattice_kernels.hpp"
 
@@ -184,14 +185,18 @@ void push_with_load_patch(RigidCylinder& cyl, const AutomatonArrays& a, double h
 
 Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), settings_(settings) {
   if (!(settings_.time_step_safety > 0))
-    throw io::InputError(
-        io::input_message("scene", "mca.time_step_safety", "not positive", "(0, 0.65]"));
-  if (settings_.time_step_safety > kMaxStableSafety) {
+    throw io::InputError(io::input_message("scene", "mca.time_step_safety", "not positive",
+                                           "(0, " + std::to_string(kMaxSafety) + "]"));
+  // The scene keeps a margin below this (check_time_step_safety); beyond it the fastest spin mode
+  // is unstable for certain.
+  if (const double limit = std::min(kMaxSafety, rotational_limit_safety(model_));
+      settings_.time_step_safety > limit) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "time step too large: safety factor k = %.3g exceeds the stability limit %.2f of "
-                  "the rotational mode (dt = k d / c_max); use k <= %.2f (default 0.25)",
-                  settings_.time_step_safety, kMaxStableSafety, kMaxStableSafety);
+                  "time step too large: safety factor k = %.3g exceeds the stability limit %.3g of "
+                  "the spin mode of these materials (dt = k d / c_max; "
+                  "docs/theory/integration.md section 2); use k <= %.3g (default 0.25)",
+                  settings_.time_step_safety, limit, kStabilityMargin * limit);
     throw io::NumericalError(buf);
   }
   const double c = model_.time_step_wave_speed_m_per_s();  // docs/theory/mass-scaling.md

@@ -24,6 +24,7 @@ struct RunConfig {
   int snapshot_count = 5;               ///< HDF5 snapshots over the run (plus the last state)
   int energy_check_interval = 200;      ///< steps between energy/blow-up checks
   std::uint64_t seed = 1;
+  std::string time_step_safety_origin = "scene";  ///< where k was set, for its input errors
 };
 
 void declare_mca_parameters(io::ParameterSchema& schema);

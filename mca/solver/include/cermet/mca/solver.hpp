@@ -43,11 +43,6 @@ struct SolverSettings {
   double energy_blowup_factor = 1.5;
 };
 
-/// The largest stable safety factor measured for this formulation (the rotational mode,
-/// docs/theory/integration.md §2: 0.65 stable, 0.70 diverged). Larger requests stop before the
-/// first step.
-inline constexpr double kMaxStableSafety = 0.65;
-
 enum class Phase : int {
   Drift,
   Kinematics,
