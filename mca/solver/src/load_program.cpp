@@ -33,11 +33,18 @@ bool to_number(const std::string& token, double& x) {
 }  // namespace
 
 std::string load_program_form(const LoadProgramLimits& l, const std::string& unit) {
-  return "comma-separated entries: a waypoint in [" + number(l.min_waypoint) + ", " +
-         number(l.max_waypoint) + "]" + (unit.empty() ? "" : " " + unit) +
-         ", 'hold <t> ns' or 'hold <t> us' with 0 < t <= " + number(l.max_hold_s * 1e9) +
-         " ns, 'repeat <n>' with 1 <= n <= " + std::to_string(l.max_repeat) +
-         "; at least one waypoint, at most " + std::to_string(l.max_steps) + " entries in all";
+  return "comma-separated waypoints in [" + number(l.min_waypoint) + ", " + number(l.max_waypoint) +
+         "]" + (unit.empty() ? "" : " " + unit) +
+         ", 'hold <t> ns|us' (t <= " + number(l.max_hold_s * 1e3) +
+         " ms), 'repeat <n>' (n <= " + std::to_string(l.max_repeat) + "), at most " +
+         std::to_string(l.max_steps) + " in all";
+}
+
+std::string load_program_sequence_form(const LoadProgramLimits& l, const std::string& unit,
+                                       const std::string& ramp_key) {
+  return "waypoints in [" + number(l.min_waypoint) + ", " + number(l.max_waypoint) + "]" +
+         (unit.empty() ? "" : " " + unit) +
+         ", each unlike the one before, each move as long as its transitions (" + ramp_key + ")";
 }
 
 std::vector<VelocityProgram::Step> parse_load_program(const std::string& text,

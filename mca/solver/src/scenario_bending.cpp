@@ -156,9 +156,7 @@ class BendingScenario : public Scenario {
       } catch (const std::invalid_argument& e) {
         throw io::InputError(io::input_message(
             program_origin_, "bending.program", e.what(),
-            load_program_form(kProgramLimits, "deg") +
-                "; each waypoint different from the one before, every move at least as long as "
-                "its transitions (bending.ramp_time_us) need"));
+            load_program_sequence_form(kProgramLimits, "deg", "bending.ramp_time_us")));
       }
       settings.velocity_program = program_;
     }

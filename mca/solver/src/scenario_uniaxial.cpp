@@ -62,9 +62,7 @@ class UniaxialScenario : public Scenario {
     } catch (const std::invalid_argument& e) {
       throw io::InputError(io::input_message(
           program_origin_, "uniaxial.program", e.what(),
-          load_program_form(kProgramLimits, "(grip strain)") +
-              "; each waypoint different from the one before, every move at least as long as "
-              "its transitions (uniaxial.ramp_time_ns) need"));
+          load_program_sequence_form(kProgramLimits, "(grip strain)", "uniaxial.ramp_time_ns")));
     }
     settings.velocity_program = program_;
   }

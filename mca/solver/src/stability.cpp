@@ -52,9 +52,8 @@ void check_plane_strain_poisson(const mixture::MaterialLaw& law, scene::PlaneMod
     if (m.poisson_ratio <= kMaxPlaneStrainPoisson) return;
     char what[320], range[96];
     std::snprintf(what, sizeof what,
-                  "%.4g is near-incompressible for specimen.plane = plane_strain: loaded "
-                  "plane-strain lattices blew up at every time step tried from nu = 0.42 "
-                  "(docs/theory/integration.md section 2)",
+                  "%.4g is near-incompressible for plane strain: loaded plane-strain lattices "
+                  "blew up from nu = 0.40 (docs/theory/integration.md section 2)",
                   m.poisson_ratio);
     std::snprintf(range, sizeof range, "(-1, %.2f] in plane strain, (-1, 0.5) in plane stress",
                   kMaxPlaneStrainPoisson);

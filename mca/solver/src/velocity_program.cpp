@@ -10,9 +10,9 @@ namespace cermet::mca {
 
 namespace {
 
-std::string number(double x) {
+std::string percent(double x) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
+  std::snprintf(buf, sizeof buf, "%.3g %%", 100.0 * x);
   return buf;
 }
 
@@ -59,8 +59,8 @@ VelocityProgram VelocityProgram::from_steps(const std::vector<Step>& steps, doub
     m.hold_before_s = held_s;
     if (!moves.empty() && hold_pending) moves.back().rest_after = true;
     if (m.to == m.from)
-      throw std::invalid_argument("waypoint " + std::to_string(moves.size() + 1) + " (" +
-                                  number(m.to) + ") repeats the point before it");
+      throw std::invalid_argument("waypoint " + std::to_string(moves.size() + 1) +
+                                  " repeats the point before it");
     m.dir = m.to > m.from ? 1.0 : -1.0;
     moves.push_back(m);
     prog.waypoints_.push_back(m.to);
@@ -101,9 +101,9 @@ VelocityProgram VelocityProgram::from_steps(const std::vector<Step>& steps, doub
     const double move = std::abs(m.to - m.from);
     double steady = move - lead - trail;
     if (steady < -1e-12 * move)
-      throw std::invalid_argument("the move from " + number(m.from) + " to " + number(m.to) +
-                                  " is " + number(move) + ", shorter than its transitions need (" +
-                                  number(lead + trail) + " at this rate and ramp time)");
+      throw std::invalid_argument("the move to waypoint " + std::to_string(k + 1) + " is " +
+                                  percent(move / (lead + trail)) +
+                                  " of what its transitions need at this speed and ramp time");
     add(std::max(0.0, steady) / rate_per_s, m.dir, m.dir);
     if (m.rest_after) {
       add(ramp_s, m.dir, 0.0);

@@ -30,6 +30,11 @@ std::vector<VelocityProgram::Step> parse_load_program(const std::string& text,
 /// The accepted form, for the message of an input error ("waypoints in [lo, hi], ...").
 std::string load_program_form(const LoadProgramLimits& limits, const std::string& unit);
 
+/// The accepted form for an error of the sequence (a repeated waypoint, a move shorter than its
+/// transitions of `ramp_key`).
+std::string load_program_sequence_form(const LoadProgramLimits& limits, const std::string& unit,
+                                       const std::string& ramp_key);
+
 /// The program's block of summary.json: its text, the waypoints as written (under
 /// `waypoint_key`), when each is reached, the holds and the end (μs).
 nlohmann::json program_summary(const VelocityProgram& program, const std::string& text,
