@@ -312,9 +312,11 @@ TEST(McaCli, AFailedRunLeavesAnEarlierSummaryUntouchedOrAbsent) {
                 .exit_code,
             0);
   const std::string before = read_file(out / "summary.json");
+  // k = 0.63 passes the schema but not the binder's spin limit (0.627 accepted): the run is
+  // refused after its output was staged, before the first step.
   EXPECT_EQ(run(kBin,
                 "--scene " + (kScenes / "patch_test.ini").string() +
-                    " --set mca.time_step_safety=1.25 --out " + out.string(),
+                    " --set mca.time_step_safety=0.63 --out " + out.string(),
                 "rerun2")
                 .exit_code,
             2);
