@@ -228,6 +228,46 @@ TEST(LoadPrograms, BarLoadHoldUnloadFollowsLinearHardening) {
 
 namespace {
 
+// Cycles (repeat): after a virgin loading to a grip strain of 0.004 the bar cycles three times
+// between 0.002 and 0.0035. With isotropic hardening the yield stress after the first loading is
+// σ(0.004) and the cycles' stress range (E times ~1.9e-3 of gauge strain, ~400 MPa) is below the
+// 2σ_y ≈ 720 MPa reverse yielding needs, and their maximum below the first one: the cycles are
+// elastic (shakedown after the first load), so no plastic work is added after the first reversal.
+TEST(LoadPrograms, BarCyclesBelowItsFirstLoadAreElastic) {
+  SceneRun run(scene(std::string(kBar) + "program = 0.004, repeat 1, 0.002, 0.0035, repeat 3\n"));
+  Solver& solver = *run.solver;
+  const auto program = run.scenario->results(solver)["program"];
+  ASSERT_EQ(program["grip_strain_waypoints"].size(), 7u);  // 0.004, then (0.002, 0.0035) × 3
+  // After the first reversal (its extreme at the waypoint time, its end half a ramp later) and
+  // a few transit times of the bar (2.4 ns each), when the bar's last yielding automata have
+  // unloaded: the bar lags its grips.
+  const double t_first = double(program["waypoint_times_us"][0]) * 1e-6 + 10e-9 + 10e-9;
+  const double t_end = double(program["end_time_us"]) * 1e-6;
+  double w_first = -1, reached_low = 1, reached_high = 0;
+  while (solver.time_s() < t_end) {
+    solver.run_steps(20);
+    const auto obs = run.scenario->observe(solver);
+    if (w_first < 0 && solver.time_s() >= t_first) w_first = solver.update_energy().plastic;
+    if (solver.time_s() > t_first) {
+      reached_low = std::min(reached_low, obs[4]);
+      reached_high = std::max(reached_high, obs[4]);
+    }
+  }
+  const double w_end = solver.update_energy().plastic;
+  RecordProperty("plastic_after_first_J_per_m", std::to_string(w_first));
+  RecordProperty("plastic_added_in_cycles_relative", std::to_string((w_end - w_first) / w_first));
+  ASSERT_GT(w_first, 0.0);  // the first loading yielded
+  // The cycles visit their waypoints (grip strain sampled every 20 steps, ~1e-6 apart at this
+  // rate: 1e-5).
+  EXPECT_NEAR(reached_low, 0.002, 1e-5);
+  EXPECT_NEAR(reached_high, 0.0035, 1e-5);
+  // No flow in the cycles: no automaton returns, so nothing is added; 1e-9 relative leaves room
+  // for a stray automaton at a turning point. Measured: below 1e-9 (taken right at the first
+  // waypoint's time instead, 1.2e-4 — the bar's last yielding automata lag the grips by a few
+  // transit times, hence the 20 ns).
+  EXPECT_LE(w_end - w_first, 1e-9 * w_first);
+}
+
 /// Least-squares slope of y against x.
 double slope(const std::vector<std::pair<double, double>>& xy) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
