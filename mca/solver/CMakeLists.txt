@@ -5,6 +5,7 @@ add_library(cermet_mca
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp
+  src/load_program.cpp
   src/mass_scaling.cpp
   src/model.cpp
   src/parameters.cpp
@@ -15,6 +16,7 @@ add_library(cermet_mca
   src/scenario_uniaxial.cpp
   src/snapshot_writer.cpp
   src/solver.cpp
+  src/stability.cpp
   src/stages/lattice_kernels.cpp
   src/stages/lattice_runs.cpp
   src/state.cpp
