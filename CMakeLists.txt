@@ -17,6 +17,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# Installed layout (cmake --install): programs in bin/, libraries and their CMake package
+# (find_package(cermet), targets cermet::*) in lib/, headers in include/, the materials, scenes and
+# report scripts in share/cermet/ — found by the programs relative to themselves.
+include(GNUInstallDirs)
+set(CERMET_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/cermet)
+
 option(CERMET_BUILD_FE "Build the deal.II verification module (fe_verify/, cermet-fe)" ON)
 option(CERMET_BUILD_TESTS "Build the GoogleTest suites and register them with ctest" ON)
 option(CERMET_NATIVE "Compile hot kernels for this CPU (-march=native)" ON)
@@ -35,6 +41,7 @@ add_subdirectory(pipelines)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)  # bench-peers: a custom target, not in all, not a test
 endif()
+include(cmake/CermetInstall.cmake)
 if(CERMET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

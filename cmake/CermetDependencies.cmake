@@ -18,7 +18,13 @@ add_library(cermet_hdf5 INTERFACE)
 target_include_directories(cermet_hdf5 SYSTEM INTERFACE ${CERMET_HDF5_INCLUDE_DIR})
 target_link_libraries(cermet_hdf5 INTERFACE ${CERMET_HDF5_LIBRARY} MPI::MPI_C)
 add_library(cermet::hdf5 ALIAS cermet_hdf5)
-message(STATUS "cermet: HDF5 (OpenMPI flavour) ${CERMET_HDF5_LIBRARY}")
+set_target_properties(cermet_hdf5 PROPERTIES EXPORT_NAME hdf5)
+# Its version, for the provenance block of every summary (mixture/src/io/build_info.cpp).
+file(STRINGS ${CERMET_HDF5_INCLUDE_DIR}/H5public.h _cermet_h5_vers
+     REGEX "^#define H5_VERS_(MAJOR|MINOR|RELEASE)[ \t]+[0-9]+")
+string(REGEX REPLACE ".*H5_VERS_MAJOR[ \t]+([0-9]+).*H5_VERS_MINOR[ \t]+([0-9]+).*H5_VERS_RELEASE[ \t]+([0-9]+).*"
+       "\\1.\\2.\\3" CERMET_HDF5_VERSION "${_cermet_h5_vers}")
+message(STATUS "cermet: HDF5 ${CERMET_HDF5_VERSION} (OpenMPI flavour) ${CERMET_HDF5_LIBRARY}")
 
 if(CERMET_BUILD_FE)
   find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)

@@ -8,10 +8,12 @@ add_library(cermet_fe_light STATIC
   src/settings.cpp
   src/sampling.cpp
   src/synthetic_maps.cpp)
-target_include_directories(cermet_fe_light PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(cermet_fe_light PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cermet_fe_light PUBLIC cermet_mixture PRIVATE cermet::hdf5 cermet_warnings)
-set_target_properties(cermet_fe_light PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cermet_fe_light PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME fe_light)
 
 add_library(cermet_fe
   src/elastoplastic.cc
@@ -19,8 +21,11 @@ add_library(cermet_fe
   src/bending.cc
   src/postprocess.cc
   src/run.cpp)
-target_include_directories(cermet_fe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(cermet_fe PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_target_properties(cermet_fe PROPERTIES EXPORT_NAME fe)
 # Plain signature: deal_ii_setup_target uses it too, and CMake forbids mixing the two.
 target_link_libraries(cermet_fe cermet_fe_light cermet_mixture)
 deal_ii_setup_target(cermet_fe)

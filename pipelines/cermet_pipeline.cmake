@@ -22,8 +22,6 @@ if(TARGET cermet_fe_light AND TARGET cermet-fe)
   target_include_directories(cermet_pipeline PUBLIC ${CMAKE_CURRENT_LIST_DIR})
   target_link_libraries(cermet_pipeline PUBLIC cermet_compare cermet_mca cermet_structure
                         cermet_fe_light cermet_study cermet_io PRIVATE cermet_warnings)
-  target_compile_definitions(cermet_pipeline PRIVATE
-                             CERMET_REPORT_SCRIPTS_DIR="${CMAKE_CURRENT_LIST_DIR}/report")
   cermet_add_executable(cermet-pipeline SOURCES ${CMAKE_CURRENT_LIST_DIR}/cermet_pipeline.cpp
                         LIBS cermet_pipeline cermet_cli)
   add_dependencies(cermet-pipeline cermet-structure cermet-mca cermet-fe)

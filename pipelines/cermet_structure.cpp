@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cermet/io/canvas.hpp"
 #include "cermet/io/errors.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
@@ -100,6 +101,23 @@ int bench(const structure::StructureParameters& sp, const io::Parameters& params
   return io::kExitOk;
 }
 
+/// "imported: TiC 0.2094, secondary TiC 0, transition 0, binder 0.7906, void 0" — the phases'
+/// shares of all pixels of an imported map as written (after its treatment: a wide zone turns
+/// particle and binder pixels into transition).
+std::string imported_fractions_text(const nlohmann::json& shares) {
+  std::string s = "imported";
+  const char* sep = ": ";
+  for (const auto& [key, label] : {std::pair<const char*, const char*>{"tic", "TiC"},
+                                   {"tic_secondary", "secondary TiC"},
+                                   {"transition", "transition"},
+                                   {"binder", "binder"},
+                                   {"void", "void"}}) {
+    s += sep + std::string(label) + " " + io::format_number(shares.at(key).get<double>(), 4);
+    sep = ", ";
+  }
+  return s;
+}
+
 int run(const cli::CommonOptions& opts, const io::Parameters& params, const po::variables_map& vm) {
   const auto start = Clock::now();
   // 1. Inputs.
@@ -132,12 +150,16 @@ int run(const cli::CommonOptions& opts, const io::Parameters& params, const po::
   out.commit(summary);
   if (!opts.quiet) {
     const auto& r = summary["results"];
+    // A packed map is measured against its target; an imported one reports what it holds.
+    const std::string tic =
+        image.empty() ? "TiC " + io::format_number(r["tic_fraction"]["achieved"].get<double>(), 4) +
+                            " (target " + io::format_number(sp.packing.tic_fraction, 4) + ")"
+                      : imported_fractions_text(r["phase_fractions"]);
     std::fprintf(stderr,
-                 "cermet-structure: %d x %d pixels, %zu particles, TiC %.4f (target %.4f), "
+                 "cermet-structure: %d x %d pixels, %zu particles, %s, "
                  "%d secondary particles, %zu transition pixels; area: pure binder %.4f, "
                  "transition %.4f, TiC equivalent %.4f; %.3f s -> %s\n",
-                 map.nx, map.ny, r["particles"]["count"].get<std::size_t>(),
-                 r["tic_fraction"]["achieved"].get<double>(), sp.packing.tic_fraction,
+                 map.nx, map.ny, r["particles"]["count"].get<std::size_t>(), tic.c_str(),
                  report.modified_layer.secondary_particles, report.interface.transition_pixels,
                  r["area_fractions"]["pure_binder"].get<double>(),
                  r["area_fractions"]["transition"].get<double>(),

@@ -13,8 +13,6 @@ add_library(cermet_study STATIC
 target_include_directories(cermet_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cermet_study PUBLIC cermet_mca cermet_structure cermet_io MPI::MPI_CXX
                       PRIVATE Boost::headers cermet_warnings)
-target_compile_definitions(cermet_study PRIVATE
-                           CERMET_REPORT_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/report")
 
 cermet_add_executable(cermet-study SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cermet_study.cpp
                       LIBS cermet_study cermet_cli)

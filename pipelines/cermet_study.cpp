@@ -23,12 +23,14 @@
 #include <fstream>
 #include <iostream>
 
+#include "cermet/io/canvas.hpp"
 #include "cermet/io/errors.hpp"
 #include "cermet/io/input_file.hpp"
 #include "cermet/io/progress.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
 #include "cermet/mca/run_scene.hpp"
+#include "cermet/mixture/material_law.hpp"
 #include "cli/cli.hpp"
 #include "study/claims.hpp"
 #include "study/convergence.hpp"
@@ -167,6 +169,17 @@ std::string plot_note(const cli::CommonOptions& opts, const io::Parameters& base
   return buf;
 }
 
+/// "--sigma-t-MPa V" for the plot scripts: the binder's tensile strength that the normalised axes
+/// divide by, stated on them. Nothing when a varied key changes the binder (the runs then do not
+/// share one value).
+std::vector<std::string> normalising_stress_args(const io::Parameters& base,
+                                                 const std::vector<study::Axis>& axes) {
+  for (const auto& a : axes)
+    if (a.key.rfind("materials.", 0) == 0) return {};
+  const double sigma_t_Pa = mixture::read_material_law(base).binder.tensile_strength_Pa();
+  return {"--sigma-t-MPa", io::format_number(sigma_t_Pa * 1e-6, 6)};
+}
+
 /// `text` right-aligned in `width` columns, counting UTF-8 characters (the "±"), not bytes.
 std::string right_aligned(const std::string& text, std::size_t width) {
   std::size_t chars = 0;
@@ -300,6 +313,7 @@ int sweep(const cli::CommonOptions& opts, const io::Parameters& base, const po::
                                      "--out-dir", out.staging_dir().string(),
                                      "--note",    plot_note(opts, base, seeds.size())};
     for (std::size_t a = 1; a < axes.size(); ++a) args.insert(args.end(), {"--group", axes[a].key});
+    for (auto& s : normalising_stress_args(base, axes)) args.push_back(std::move(s));
     plots = study::run_plot_script("plot_sweep.py", args);
   }
   if (!plots.made) remove_files(opts.out, kSweepPlots);  // old plots would not match the table
@@ -567,6 +581,7 @@ int rate(const cli::CommonOptions& opts, const io::Parameters& base, const po::v
                                      "--out-dir", out.staging_dir().string(),
                                      "--note",    plot_note(opts, base, std::size_t(extra) + 1)};
     for (std::size_t a = 1; a < axes.size(); ++a) args.insert(args.end(), {"--group", axes[a].key});
+    for (auto& s : normalising_stress_args(base, axes)) args.push_back(std::move(s));
     plots = study::run_plot_script("plot_rate.py", args);
   }
   if (!plots.made) remove_files(opts.out, kRatePlots);

@@ -5,6 +5,7 @@ add_library(cermet_mca
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp
+  src/lattice_report.cpp
   src/mass_scaling.cpp
   src/model.cpp
   src/parameters.cpp
@@ -26,6 +27,9 @@ add_library(cermet_mca
 # 0.53 s, 1000 steps of 118 322 pairs, cermet-mca --bench), so solver.cpp is compiled scalar; the
 # lattice stages (src/stages/lattice_kernels.cpp) loop over unit-stride runs and are vectorised.
 set_source_files_properties(src/solver.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
-target_include_directories(cermet_mca PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cermet_mca PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(cermet_mca PROPERTIES EXPORT_NAME mca)
 target_link_libraries(cermet_mca PUBLIC cermet_mixture cermet_structure PRIVATE OpenMP::OpenMP_CXX cermet::hdf5 cermet_warnings
                       cermet_kernel_flags)

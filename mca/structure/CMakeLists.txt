@@ -10,6 +10,8 @@ add_library(cermet_structure
   src/nano_field.cpp
   src/generator.cpp
   src/scene_structure.cpp)
-target_include_directories(cermet_structure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cermet_structure PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cermet_structure PUBLIC cermet_mixture PRIVATE cermet_warnings cermet_kernel_flags)
-set_target_properties(cermet_structure PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cermet_structure PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME structure)

@@ -4,7 +4,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "cermet/io/build_info.hpp"
 #include "cermet/io/errors.hpp"
+#include "cermet/io/install_paths.hpp"
 
 namespace cermet::cli {
 
@@ -36,6 +38,7 @@ int run_program(const Program& program, int argc, char** argv) {
     CommonOptions opts;
     po::options_description desc("Options");
     desc.add_options()("help,h", "show this help")(
+        "version", "print the version, git commit, library versions, compiler and data folder")(
         "help-scene", "list every scene key with its default, accepted range and meaning")(
         "scene,s", po::value<std::string>(), "scene file (INI)")(
         "set", po::value<std::vector<std::string>>()->composing(),
@@ -64,6 +67,12 @@ int run_program(const Program& program, int argc, char** argv) {
       if (!program.sample_runs.empty())
         std::cout << "Sample runs:\n" << program.sample_runs << "\n";
       std::cout << "Exit codes: 0 success, 2 bad input, 3 numerical failure.\n";
+      return io::kExitOk;
+    }
+    if (vm.count("version")) {
+      std::cout << io::version_text(program.name) << "  data: " << io::data_dir().string() << " ("
+                << io::data_dir_origin()
+                << ")\n  report scripts: " << io::report_scripts_dir().string() << "\n";
       return io::kExitOk;
     }
     if (vm.count("help-scene")) {

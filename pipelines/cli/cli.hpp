@@ -1,7 +1,8 @@
 #pragma once
 // The command-line contract shared by every cermet executable (docs/theory/file-contract.md §2–§3):
 //   --scene FILE, --set section.key=value (repeatable), --out DIR, --threads N, --quiet, --help,
-//   plus --help-scene (every scene key with default, range and help).
+//   plus --help-scene (every scene key with default, range and help) and --version (version, git
+//   commit, deal.II, HDF5, Boost, compiler, and where the data is found).
 // run_program() turns io::InputError into exit code 2 and io::NumericalError into 3, each with a
 // one-line message on stderr.
 #include <filesystem>

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "cermet/io/build_info.hpp"
 #include "cermet/io/errors.hpp"
+#include "cermet/io/install_paths.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
 #include "compare/comparison.hpp"
@@ -21,10 +23,7 @@ namespace {
 
 constexpr const char* kScript = "make_report.py";
 
-fs::path script_path() {
-  const char* dir = std::getenv("CERMET_REPORT_DIR");
-  return fs::path(dir ? dir : CERMET_REPORT_SCRIPTS_DIR) / kScript;
-}
+fs::path script_path() { return io::report_scripts_dir() / kScript; }
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -101,11 +100,15 @@ json write_report(const ReportInputs& in, const fs::path& dir) {
   for (const char* k : {"narrow", "wide"}) {
     json f = {
         {"phase_map_png", existing(o / "structure" / k / "phase_map.png")},
+        {"phase_map_h5", existing(o / "structure" / k / "phase_map.h5")},
         {"rve_map_png", existing(o / "structure" / (std::string(k) + "_rve") / "phase_map.png")},
+        {"rve_map_h5", existing(o / "structure" / (std::string(k) + "_rve") / "phase_map.h5")},
         {"fields_csv", existing(o / "compare" / k / "fields.csv")},
         {"mca_series_csv", existing(o / "mca" / ("bending_" + std::string(k)) / "series.csv")},
         {"mca_stress_png",
          first_matching(o / "mca" / ("bending_" + std::string(k)), "stress_intensity_")},
+        {"mca_comparison_csv",
+         existing(o / "mca" / ("bending_" + std::string(k)) / "stress_at_comparison_angle.csv")},
         {"fe_load_curve_csv",
          existing(o / "fe" / ("bending_" + std::string(k)) / "load_curve.csv")},
         {"mca_stiffness_series_csv",
@@ -139,6 +142,7 @@ json write_report(const ReportInputs& in, const fs::path& dir) {
       {"title", "cermet: MCA-FE cross-validation of a TiC-NiCr cermet in three-point bending"},
       {"generated_utc", utc_now()},
       {"version", io::version_string()},
+      {"build", io::to_json(io::build_info())},
       {"out_dir", o.string()},
       {"scene_file", in.params->scene_file().string()},
       {"scene_resolved_ini", in.params->to_ini()},

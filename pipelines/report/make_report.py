@@ -19,13 +19,24 @@ import sys
 
 NO_MATPLOTLIB = 4
 
+# Every figure is drawn for the page it is shown on: saved at FIGURE_DPI no wider than the page's
+# content (the style's max-width), so the browser shows it at its own size and never shrinks its
+# text; every text in it at MIN_FONT_PT or more (8 pt at 110 dpi = 12 px on the page).
+PAGE_WIDTH_PX = 1150
+FIGURE_DPI = 110
+FIGURE_WIDTH_IN = 10.0  # 1100 px
+MIN_FONT_PT = 8
+
 try:
     import numpy as np
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
 
+    matplotlib.rcParams.update({"font.size": 10, "legend.fontsize": 9, "axes.titlesize": 10,
+                                "xtick.labelsize": 9, "ytick.labelsize": 9})
     HAVE_PLOTS = True
 except ImportError:  # tables only
     HAVE_PLOTS = False
@@ -85,13 +96,15 @@ class Figures:
 
     def save(self, fig, name, alt):
         path = os.path.join(self.dir, name + ".png")
-        fig.savefig(path, dpi=110, bbox_inches="tight")
+        fig.savefig(path, dpi=FIGURE_DPI, bbox_inches="tight")
         plt.close(fig)
         self.made.append(path)
         return self.embed_file(path, alt)
 
 
 def stress_maps(figs, kind, fields_csv, l_um):
+    """MCA and FE σ_int on one colour scale from 0 (σ_int is never negative), then MCA − FE inside
+    the compared region on its own symmetric scale."""
     d = read_csv(fields_csv)
     nx = int(d["i"].max()) + 1
     ny = int(d["j"].max()) + 1
@@ -104,31 +117,110 @@ def stress_maps(figs, kind, fields_csv, l_um):
     masked = d["compared"].reshape(shape) == 0
     extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
     vmax = float(np.nanmax([np.nanmax(mca), np.nanmax(fe)]))
-    vmin = float(min(0.0, np.nanmin(diff)))
-    fig, axes = plt.subplots(3, 1, figsize=(10, 7.2), constrained_layout=True)
-    for ax, field, title in zip(axes, [mca, fe, diff], ["MCA", "FE", "MCA − FE"]):
-        im = ax.imshow(field, origin="lower", extent=extent, vmin=vmin, vmax=vmax, cmap="viridis", aspect="equal")
+    fig, axes = plt.subplots(2, 1, figsize=(FIGURE_WIDTH_IN, 5.0), constrained_layout=True)
+    for ax, field, title in zip(axes, [mca, fe], ["MCA", "FE"]):
+        im = ax.imshow(field, origin="lower", extent=extent, vmin=0.0, vmax=vmax, cmap="viridis", aspect="equal")
         ax.contour(x, y, masked.astype(float), levels=[0.5], colors="white", linewidths=0.8)
-        ax.set_title(f"{title}: σ_int smoothed at ℓ = {l_um:g} μm ({kind} interfaces)", fontsize=10)
+        ax.set_title(f"{title}: σ_int smoothed at ℓ = {l_um:g} μm ({kind} interfaces)")
         ax.set_ylabel("y (μm)")
     axes[-1].set_xlabel("x (μm)")
-    fig.colorbar(im, ax=axes, label="σ_int (MPa), one scale for all three", shrink=0.9)
+    fig.colorbar(im, ax=axes, label="σ_int (MPa), one scale for both, from 0", shrink=0.9)
     one_scale = figs.save(fig, f"sigma_int_{kind}", f"sigma_int maps, {kind}")
 
     lim = float(np.nanmax(np.abs(np.where(masked, np.nan, diff)))) if np.any(~masked) else 1.0
-    fig, ax = plt.subplots(figsize=(10, 2.6), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(FIGURE_WIDTH_IN, 2.8), constrained_layout=True)
     im = ax.imshow(np.where(masked, np.nan, diff), origin="lower", extent=extent, vmin=-lim, vmax=lim, cmap="RdBu_r", aspect="equal")
     ax.contour(x, y, masked.astype(float), levels=[0.5], colors="k", linewidths=0.6)
-    ax.set_title(f"MCA − FE inside the compared region only, own scale ({kind})", fontsize=10)
+    ax.set_title(f"MCA − FE inside the compared region, own symmetric scale ({kind} interfaces)")
     ax.set_xlabel("x (μm)")
     ax.set_ylabel("y (μm)")
-    fig.colorbar(im, ax=ax, label="MPa")
+    fig.colorbar(im, ax=ax, label="MCA − FE (MPa)")
     zoom = figs.save(fig, f"sigma_int_difference_{kind}", f"difference map, {kind}")
     return one_scale, zoom
 
 
-def load_curves(figs, files):
-    fig, ax = plt.subplots(1, 2, figsize=(11, 3.8), constrained_layout=True)
+# Greys of the phases as cermet-structure draws them (mixture/src/mixture/phase_map_png.cpp):
+# binder light, TiC dark, secondary TiC darkest, transition graded by c, void white.
+PHASE_STYLE = [("binder", "NiCr binder", 0.80), ("tic", "TiC", 0.22), ("tic_secondary", "secondary TiC", 0.05),
+               ("transition", "transition (c = 1 … 0)", None), ("void", "void", 1.0)]
+
+
+def phase_map_figure(figs, name, title, h5_path):
+    """The phase map from its HDF5 file (rows bottom to top), drawn for the page, with each
+    phase's share of the pixels in the legend. None when h5py is missing."""
+    try:
+        import h5py
+    except ImportError:
+        return None
+    with h5py.File(h5_path, "r") as f:
+        phase = np.asarray(f["phase"])
+        c = np.asarray(f["tic_fraction"], dtype=float)
+        pixel_um = float(f.attrs["pixel_size_m"]) * 1e6
+    grey = np.ones(phase.shape)
+    for code, (_, _, level) in enumerate(PHASE_STYLE):
+        if level is not None:
+            grey[phase == code] = level
+    tr = phase == 3
+    grey[tr] = PHASE_STYLE[1][2] + (PHASE_STYLE[0][2] - PHASE_STYLE[1][2]) * (1.0 - np.clip(c[tr], 0, 1))
+    ny, nx = phase.shape
+    w_um, h_um = nx * pixel_um, ny * pixel_um
+    height_in = min(6.0, FIGURE_WIDTH_IN * h_um / w_um + 1.3)
+    fig, ax = plt.subplots(figsize=(FIGURE_WIDTH_IN, height_in), constrained_layout=True)
+    ax.imshow(grey, origin="lower", extent=[0, w_um, 0, h_um], cmap="gray", vmin=0, vmax=1,
+              interpolation="nearest", aspect="equal")
+    handles = []
+    for code, (_, label, level) in enumerate(PHASE_STYLE):
+        share = float(np.mean(phase == code))
+        if share == 0:
+            continue
+        colour = str(level if level is not None else 0.5)
+        handles.append(Patch(facecolor=colour, edgecolor="k", linewidth=0.5, label=f"{label}: {100 * share:.3g} %"))
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.18 if h_um / w_um < 0.5 else -0.08),
+              ncol=min(len(handles), 5), frameon=False)
+    ax.set_title(title)
+    ax.set_xlabel("x (μm)")
+    ax.set_ylabel("y (μm)")
+    return figs.save(fig, name, title)
+
+
+def mca_map_figure(figs, kind, csv_path, angle_deg):
+    """cermet-mca's own automaton values of σ_int at the comparison angle (no smoothing), one
+    hexagon per automaton at its current position, on a scale from 0."""
+    d = read_csv(csv_path)
+    x, y, s = d["x_um"], d["y_um"], d["sigma_int_MPa"]
+    row_y = np.unique(np.round(d["y_ref_um"], 6))
+    size_um = (row_y[1] - row_y[0]) * 2 / np.sqrt(3) if len(row_y) > 1 else 1.0  # rows √3/2·d apart
+    w_um = float(x.max() - x.min()) + size_um
+    h_um = float(y.max() - y.min()) + size_um
+    # The axis takes ~85 % of the width (the colour bar the rest): height to match, plus the text.
+    fig, ax = plt.subplots(figsize=(FIGURE_WIDTH_IN, min(6.0, 0.85 * FIGURE_WIDTH_IN * h_um / w_um + 1.1)), constrained_layout=True)
+    ax.set_xlim(x.min() - size_um, x.max() + size_um)
+    ax.set_ylim(y.min() - size_um, y.max() + size_um)
+    ax.set_aspect("equal")
+    # Marker size in points²: the automaton's width in points at the axis' scale (approximate
+    # before layout: the axis spans ~88 % of the figure's width).
+    pts_per_um = 0.88 * FIGURE_WIDTH_IN * 72.0 / (w_um + 2 * size_um)
+    sc = ax.scatter(x, y, c=s, s=(1.15 * size_um * pts_per_um) ** 2, marker="h", linewidths=0,
+                    cmap="viridis", vmin=0.0, vmax=float(np.nanmax(s)))
+    fig.colorbar(sc, ax=ax, label="σ_int (MPa), from 0", shrink=0.9)
+    ax.set_title(f"cermet-mca's automaton values at α = {angle_deg:g}° ({kind} interfaces, not smoothed)"
+                 if angle_deg is not None else f"cermet-mca's automaton values ({kind} interfaces, not smoothed)")
+    ax.set_xlabel("x (μm)")
+    ax.set_ylabel("y (μm)")
+    return figs.save(fig, f"mca_sigma_int_{kind}", f"MCA automaton map, {kind}")
+
+
+def normalising_stress_text(rep):
+    """'σ_t(NiCr) = 700 MPa' from the binder's material record, for every normalised axis."""
+    mats = rep.get("materials") or {}
+    b = mats.get("binder") or {}
+    st = b.get("tensile_strength_MPa")
+    name = b.get("name") or "NiCr"
+    return f"σ_t({name}) = {st:g} MPa" if isinstance(st, (int, float)) else f"σ_t({name})"
+
+
+def load_curves(figs, files, sigma_t_text):
+    fig, ax = plt.subplots(1, 2, figsize=(FIGURE_WIDTH_IN, 4.0), constrained_layout=True)
     for kind, f in files.items():
         if not isinstance(f, dict):
             continue
@@ -145,14 +237,14 @@ def load_curves(figs, files):
             c = read_csv(f["fe_beam_load_curve_csv"])
             ax[1].plot(c["deflection_um"], c["force_N_per_m"], "o--", label=f"FE homogeneous beam ({kind} RVE)")
     ax[0].set_xlabel("bending angle α (°)")
-    ax[0].set_ylabel("σ_f / σ_t(NiCr)")
-    ax[0].set_title("pre-fracture load curves", fontsize=10)
+    ax[0].set_ylabel(f"σ_f / σ_t(NiCr),  {sigma_t_text}")
+    ax[0].set_title("pre-fracture load curves")
     ax[1].set_xlabel("mandrel deflection (μm)")
     ax[1].set_ylabel("force per thickness (N/m)")
-    ax[1].set_title("initial bending stiffness (multiscale loop)", fontsize=10)
+    ax[1].set_title("initial bending stiffness (multiscale loop)")
     for a in ax:
         a.grid(alpha=0.3)
-        a.legend(fontsize=8)
+        a.legend()
     return figs.save(fig, "load_curves", "load curves")
 
 
@@ -175,9 +267,9 @@ def rve_curves(figs, files):
         return ""
     ax.set_xlabel("axial strain")
     ax.set_ylabel("axial stress (MPa)")
-    ax.set_title("RVE: effective stress-strain curves", fontsize=10)
+    ax.set_title("RVE: effective stress-strain curves")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend()
     return figs.save(fig, "rve_curves", "RVE curves")
 
 
@@ -188,9 +280,9 @@ def mixing_plot(figs, path):
     ax.plot(m["tic_fraction"], m["yield_stress_MPa"] / 10, label="σ_y / 10 (MPa)")
     ax.plot(m["tic_fraction"], m["tensile_strength_MPa"] / 10, label="σ_t / 10 (MPa)")
     ax.set_xlabel("local TiC fraction c")
-    ax.set_title("graded-zone properties (linear mixture)", fontsize=10)
+    ax.set_title("graded-zone properties (linear mixture)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend()
     return figs.save(fig, "mixing", "mixing law")
 
 
@@ -313,6 +405,23 @@ def runs_table(runs):
     return table(["stage", "run", "program", "wall time (s)", "size", "steps / Newton its.", "version"], rows)
 
 
+def versions_of(rep):
+    """The build block every program's summary.json carries (cermet, commit, deal.II, HDF5, Boost,
+    compiler), then the Python side that drew this page."""
+    build = rep.get("build") or {}
+    commit = build.get("git_commit") or "unknown"
+    if build.get("source_modified"):
+        commit += " (with local changes)"
+    versions = {"cermet": rep.get("version"), "git commit": commit}
+    for key in ("deal.II", "HDF5", "Boost", "compiler", "build_type"):
+        if key in build:
+            versions[key.replace("_", " ")] = build[key]
+    versions["python"] = platform.python_version()
+    if HAVE_PLOTS:
+        versions.update({"numpy": np.__version__, "matplotlib": matplotlib.__version__})
+    return versions
+
+
 def main():
     if len(sys.argv) != 3:
         print("usage: make_report.py REPORT_JSON OUT_DIR", file=sys.stderr)
@@ -340,12 +449,16 @@ def main():
         body.append("<p>No comparison in this run.</p>")
 
     body.append("<h2>Structures</h2>")
-    pics = []
     for kind, f in kinds.items():
-        for key, label in (("phase_map_png", "specimen"), ("rve_map_png", "RVE window")):
-            if f.get(key) and os.path.exists(f[key]):
-                pics.append(f"<figure>{Figures.embed_file(f[key], label)}<figcaption>{esc(kind)} interfaces, {label}</figcaption></figure>")
-    body.append("<div class='row'>" + "".join(pics) + "</div>")
+        for key, label in (("phase_map", "specimen"), ("rve_map", "RVE window")):
+            h5, png = f.get(key + "_h5"), f.get(key + "_png")
+            drawn = None
+            if figs and h5 and os.path.exists(h5):
+                drawn = phase_map_figure(figs, f"{key}_{kind}", f"{kind} interfaces: {label}", h5)
+            if drawn:
+                body.append(drawn)
+            elif png and os.path.exists(png):  # no h5py: cermet-structure's own picture, full width
+                body.append(f"<figure>{Figures.embed_file(png, label)}<figcaption>{esc(kind)} interfaces, {label}</figcaption></figure>")
     for kind, s in (rep.get("structure") or {}).items():
         st = s.get("structure") if isinstance(s, dict) else None
         if st:
@@ -363,16 +476,19 @@ def main():
             one, zoom = stress_maps(figs, kind, f["fields_csv"], sm.get("length_um", 0))
             body.append(one)
             body.append(zoom)
-    mca_pics = [f"<figure>{Figures.embed_file(f['mca_stress_png'], 'MCA stress map')}<figcaption>cermet-mca's own map, {esc(k)} interfaces</figcaption></figure>" for k, f in kinds.items() if f.get("mca_stress_png")]
-    if mca_pics:
-        body.append("<div class='row'>" + "".join(mca_pics) + "</div>")
+    for k, f in kinds.items():
+        if figs and f.get("mca_comparison_csv"):
+            angle = get(rep, "runs", "mca", f"bending_{k}", "comparison_angle_deg")
+            body.append(mca_map_figure(figs, k, f["mca_comparison_csv"], angle))
+        elif f.get("mca_stress_png"):
+            body.append(f"<figure>{Figures.embed_file(f['mca_stress_png'], 'MCA stress map')}<figcaption>cermet-mca's own map, {esc(k)} interfaces</figcaption></figure>")
     body.append(bending_tables(comparison))
     body.append("<h3>Interface gradients, narrow vs wide</h3>")
     body.append(gradient_table(comparison))
 
     body.append("<h2>Load curves</h2>")
     if figs:
-        body.append(load_curves(figs, kinds))
+        body.append(load_curves(figs, kinds, normalising_stress_text(rep)))
     body.append("<h2>RVE and the multiscale loop</h2>")
     if figs:
         body.append(rve_curves(figs, kinds))
@@ -393,21 +509,18 @@ def main():
     body.append(table(["stage", "inputs hash", "reused", "wall time (s)", "version"], [[esc(s), esc(v.get("hash")), fmt(v.get("reused")), fmt(v.get("wall_time_s")), esc(v.get("version"))] for s, v in rep.get("stages", {}).items()]))
     body.append("<h2>Inputs</h2><p>The resolved scene (every key, defaults included):</p>")
     body.append(f"<pre>{esc(rep.get('scene_resolved_ini', ''))}</pre>")
-    versions = {"cermet": rep.get("version"), "python": platform.python_version()}
-    if HAVE_PLOTS:
-        versions.update({"numpy": np.__version__, "matplotlib": matplotlib.__version__})
-    body.append("<h2>Versions</h2>" + table(["component", "version"], [[esc(k), esc(v)] for k, v in versions.items()]))
+    body.append("<h2>Versions</h2>" + table(["component", "version"], [[esc(k), esc(v)] for k, v in versions_of(rep).items()]))
 
     style = """
-body { font-family: sans-serif; max-width: 1150px; margin: 1em auto; color: #222; }
+body { font-family: sans-serif; max-width: PAGE_WIDTHpx; margin: 1em auto; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
 th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
 .pass { color: #176317; font-weight: bold; } .fail { color: #a31515; font-weight: bold; }
 .meta { color: #666; font-size: 0.85em; } pre { background: #f7f7f7; padding: 0.6em; font-size: 0.8em; overflow-x: auto; }
-.row { display: flex; flex-wrap: wrap; gap: 1em; } figure { margin: 0; } figure img { max-width: 540px; }
-img { max-width: 100%; } figcaption { font-size: 0.85em; color: #555; }
+figure { margin: 0 0 1em; } img { max-width: 100%; } figcaption { font-size: 0.85em; color: #555; }
 """
+    style = style.replace("PAGE_WIDTH", str(PAGE_WIDTH_PX))
     page = f"<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>{esc(rep.get('title', 'cermet report'))}</title><style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
     tmp = os.path.join(out_dir, "report.html.tmp")
     with open(tmp, "w", encoding="utf-8") as f:

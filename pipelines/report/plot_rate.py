@@ -28,7 +28,7 @@ except ImportError:
 METRICS = [
     ("strength_normalized", r"strength $\sigma_f^{max}/\sigma_t^{NiCr}$"),
     ("critical_angle_deg", "critical bending angle, deg"),
-    ("fracture_energy_normalized_deg", "fracture energy, normalized x deg"),
+    ("fracture_energy_normalized_deg", r"fracture energy, $\sigma_f/\sigma_t^{NiCr}$ x deg"),
 ]
 STYLES = ["-", "--", ":", "-."]
 
@@ -63,6 +63,8 @@ def main():
     ap.add_argument("--group", action="append", default=[])
     ap.add_argument("--out-dir", required=True)
     ap.add_argument("--note", default="")
+    ap.add_argument("--sigma-t-MPa", type=float,
+                    help="the binder's tensile strength the normalised axes divide by (stated on them)")
     args = ap.parse_args()
     rows = read(args.rate)
     groups = {}
@@ -82,7 +84,9 @@ def main():
                 ax.errorbar([pts[-1][0]], [pts[-1][1]], yerr=[pts[-1][2]], color=line.get_color(),
                             capsize=4)
         speed_axis(ax, {number(r["speed_m_per_s"]) for r in rows})
-        ax.set_ylabel(label)
+        # Normalised metrics state the stress they divide by.
+        by = f", $\\sigma_t^{{NiCr}}$ = {args.sigma_t_MPa:g} MPa" if args.sigma_t_MPa and "sigma_t" in label else ""
+        ax.set_ylabel(label + by)
         ax.grid(True, which="both", alpha=0.3)
     axes.flat[0].legend(fontsize=7)
     ax = axes.flat[3]

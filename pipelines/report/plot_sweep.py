@@ -31,6 +31,11 @@ LABELS = {
 STYLES = ["-", "--", ":", "-."]
 
 
+def sigma_t_text(value):
+    """', σ_t^NiCr = 700 MPa' for the labels of normalised axes (empty when not given)."""
+    return "" if value is None else rf", $\sigma_t^{{NiCr}}$ = {value:g} MPa"
+
+
 def number(text):
     try:
         return float(text)
@@ -99,7 +104,10 @@ def main():
     ap.add_argument("--group", action="append", default=[], help="further varied keys")
     ap.add_argument("--out-dir", required=True)
     ap.add_argument("--note", default="", help="subtitle (scene, resolution, seeds)")
+    ap.add_argument("--sigma-t-MPa", type=float,
+                    help="the binder's tensile strength the normalised axes divide by (stated on them)")
     a = ap.parse_args()
+    by = sigma_t_text(a.sigma_t_MPa)
     matplotlib.rcParams["svg.hashsalt"] = "cermet"  # reproducible SVG ids
 
     with open(a.stats, newline="") as f:
@@ -119,7 +127,8 @@ def main():
         return [float(r[a.x]) for r in group_rows]
 
     def finish_x(ax):
-        ax.set_xlabel(LABELS.get(a.x, a.x))
+        label = LABELS.get(a.x, a.x)
+        ax.set_xlabel(label + (by if "sigma_t^{NiCr}" in label else ""))
         if categorical:
             ax.set_xticks(range(len(categories)), categories)
             ax.set_xlim(-0.5, len(categories) - 0.5)
@@ -147,7 +156,7 @@ def main():
     finish_x(ax)
     ax.set_ylim(bottom=0)
     ax2.set_ylim(bottom=0)
-    ax.set_ylabel(r"normalized strength $\sigma_f^{max}/\sigma_t^{NiCr}$", color="tab:blue")
+    ax.set_ylabel(r"normalized strength $\sigma_f^{max}/\sigma_t^{NiCr}$" + by, color="tab:blue")
     ax2.set_ylabel("critical bending angle, deg", color="tab:red")
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
@@ -169,7 +178,7 @@ def main():
                     lambda r: number(r.get("fracture_energy_normalized_deg_mean", "")), unfailed)
     finish_x(ax)
     ax.set_ylim(bottom=0)
-    ax.set_ylabel("fracture energy, normalized stress x deg")
+    ax.set_ylabel(r"fracture energy, $\sigma_f/\sigma_t^{NiCr}$ x deg" + by)
     ax.legend(loc="upper left", fontsize=8)
     ax.set_title("Fig. 6b: fracture energy ("
                  + seeds_text(rows, ["fracture_energy_normalized_deg"]) + ")"

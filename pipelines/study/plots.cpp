@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "cermet/io/install_paths.hpp"
+
 namespace cermet::study {
 
 namespace fs = std::filesystem;
@@ -26,9 +28,8 @@ std::string shell_quote(const std::string& s) {
 
 PlotOutcome run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   const char* python_env = std::getenv("CERMET_PYTHON");
-  const char* dir_env = std::getenv("CERMET_REPORT_DIR");
   const std::string python = python_env ? python_env : "/usr/bin/python3";
-  const fs::path script_path = fs::path(dir_env ? dir_env : CERMET_REPORT_SCRIPTS_DIR) / script;
+  const fs::path script_path = io::report_scripts_dir() / script;
   PlotOutcome out;
   if (!fs::exists(python)) {
     out.note = python + " not found (apt install python3-matplotlib)";

@@ -13,8 +13,9 @@ struct PlotOutcome {
   std::string note;  ///< why not, when not
 };
 
-/// Runs pipelines/report/`script` with `args` ($CERMET_PYTHON or /usr/bin/python3;
-/// $CERMET_REPORT_DIR overrides where the scripts are).
+/// Runs the report script `script` with `args` ($CERMET_PYTHON or /usr/bin/python3; the script
+/// from io::report_scripts_dir(): $CERMET_REPORT_DIR, the installed share/cermet/report, or the
+/// source tree's pipelines/report).
 PlotOutcome run_plot_script(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace cermet::study

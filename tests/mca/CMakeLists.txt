@@ -28,3 +28,10 @@ cermet_add_gtest(test_mca_pictures
   LABELS unit mca)
 # The kernel-layout test reads the solver's private run detection.
 target_include_directories(test_mca_physics PRIVATE ${PROJECT_SOURCE_DIR}/mca/solver/src)
+
+# The lattice in the outputs: the summary's lattice block and the snapshots' reference positions.
+cermet_add_gtest(test_mca_lattice
+  SOURCES test_lattice_outputs.cpp
+  LIBS cermet_mca cermet::hdf5
+  LABELS mca cli)
+add_dependencies(test_mca_lattice cermet-mca)

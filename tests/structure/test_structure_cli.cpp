@@ -222,6 +222,54 @@ TEST(StructureCli, ImportsASegmentedMicrograph) {
   EXPECT_EQ(s["source"], image.string());
 }
 
+TEST(StructureCli, ImportReportsTheImagesPhaseFractionsNotATarget) {
+  // One disk of radius 12 px (grey 0, TiC) and a square hole of 10 x 10 px (grey 255, void under
+  // the mapping below) in a binder field (grey 128) of 80 x 50 px; the test counts the pixels it
+  // drew, so the fractions are known exactly.
+  const fs::path image = scratch("two_phase.pgm");
+  std::size_t tic = 0, hole = 0;
+  {
+    std::ofstream f(image, std::ios::binary);
+    f << "P5\n80 50\n255\n";
+    for (int r = 0; r < 50; ++r)
+      for (int c = 0; c < 80; ++c) {
+        const int dx = c - 25, dy = r - 25;
+        const bool disk = dx * dx + dy * dy < 144, in_hole = c >= 60 && c < 70 && r >= 20 && r < 30;
+        tic += disk;
+        hole += in_hole;
+        f.put(char(disk ? 0 : in_hole ? 255 : 128));
+      }
+  }
+  const fs::path out = scratch("import_fractions");
+  const CliRun r =
+      run("--import " + image.string() +
+              " --set import.grey_levels=0:tic,128:binder,255:void --out " + out.string(),
+          "import_fractions");
+  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.front());
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  const auto& f = s["results"]["phase_fractions"];
+  const double all = 80.0 * 50.0;
+  // Exact: pixel counts over 4000 pixels, the same division on both sides.
+  EXPECT_DOUBLE_EQ(f["tic"].get<double>(), double(tic) / all);
+  EXPECT_DOUBLE_EQ(f["void"].get<double>(), double(hole) / all);
+  EXPECT_DOUBLE_EQ(f["binder"].get<double>(), double(4000 - tic - hole) / all);
+  EXPECT_EQ(f["transition"].get<double>(), 0.0);
+  // The particle fraction is over the solid pixels (void excluded), as for a packed map.
+  EXPECT_DOUBLE_EQ(s["results"]["tic_fraction"]["achieved"].get<double>(),
+                   double(tic) / double(4000 - hole));
+  EXPECT_EQ(s["results"]["tic_fraction"]["source"], "imported");
+  EXPECT_FALSE(s["results"]["tic_fraction"].contains("target"));
+  // The console line says what the image holds, and names no target.
+  std::string line;
+  for (const auto& l : r.stderr_lines)
+    if (l.rfind("cermet-structure: ", 0) == 0 && l.find("pixels") != std::string::npos) line = l;
+  ASSERT_FALSE(line.empty());
+  EXPECT_EQ(line.find("target"), std::string::npos) << line;
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "imported: TiC %.4g", double(tic) / all);
+  EXPECT_NE(line.find(expected), std::string::npos) << line << " / " << expected;
+}
+
 TEST(StructureCli, BenchReportsTheGenerationTime) {
   const CliRun r = run(kSmall + " --bench 2", "bench");
   EXPECT_EQ(r.exit_code, 0);

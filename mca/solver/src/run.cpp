@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "cermet/io/progress.hpp"
+#include "cermet/mca/lattice_report.hpp"
 #include "cermet/mca/snapshot_writer.hpp"
 #include "cermet/mixture/pair_strength.hpp"
 
@@ -180,6 +181,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
         {"columns", model.lattice.columns},
         {"plane", scene::to_string(model.plane)},
         {"bytes_per_automaton", double(model.memory_bytes()) / double(model.automaton_count())}}},
+      {"lattice", lattice_report(model)},
       {"time_step_s", dt},
       {"steps", solver.step_count()},
       {"simulated_time_us", solver.time_s() * 1e6},

@@ -39,6 +39,13 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   std::snprintf(name, sizeof name, "snapshot_%04d", int(entries_.size()));
   const hid_t g = H5Gcreate2(hid_t(file_), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   std::vector<double> xyz(3 * n), vel(3 * n), stress(9 * n), s_int(n), s_mean(n);
+  // The lattice site of each automaton (its reference position) beside the current one, so that a
+  // field can be compared with a continuum one without rebuilding the lattice.
+  std::vector<double> ref_xyz(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    ref_xyz[3 * i] = a.ref_x[i];
+    ref_xyz[3 * i + 1] = a.ref_y[i];
+  }
   for (std::size_t i = 0; i < n; ++i) {
     xyz[3 * i] = a.ref_x[i] + a.ux[i];
     xyz[3 * i + 1] = a.ref_y[i] + a.uy[i];
@@ -53,6 +60,7 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
     s_mean[i] = mixture::mean_stress(s);
   }
   write_1d(g, "position_m", H5T_NATIVE_DOUBLE, xyz.data(), n, 3);
+  write_1d(g, "reference_position_m", H5T_NATIVE_DOUBLE, ref_xyz.data(), n, 3);
   write_1d(g, "velocity_m_per_s", H5T_NATIVE_DOUBLE, vel.data(), n, 3);
   write_1d(g, "stress_Pa", H5T_NATIVE_DOUBLE, stress.data(), n, 9);
   write_1d(g, "stress_intensity_Pa", H5T_NATIVE_DOUBLE, s_int.data(), n);
@@ -123,6 +131,8 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
         << "    <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"" << e.automata
         << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/" << e.group
         << "/position_m</DataItem>\n    </Geometry>\n";
+    attribute(e, "reference_position_m", "Vector", 3, "Float", 8);
+    attribute(e, "id", "Scalar", 1, "UInt", 4);
     attribute(e, "velocity_m_per_s", "Vector", 3, "Float", 8);
     attribute(e, "stress_Pa", "Tensor", 9, "Float", 8);
     attribute(e, "stress_intensity_Pa", "Scalar", 1, "Float", 8);

@@ -122,9 +122,20 @@ nlohmann::json StructureReport::to_json(const mixture::PhaseMap& map) const {
   nlohmann::json j;
   // "achieved" is what the target refers to: the particles as packed (after the modified layer,
   // which conserves them pixel for pixel), before zones turn parts of them into transition.
-  j["tic_fraction"] = {{"target", target_fraction},
-                       {"achieved", particle_fraction_before_zones},
+  // An imported map has no target: the fraction is what the image holds.
+  j["tic_fraction"] = {{"achieved", particle_fraction_before_zones},
                        {"with_transition_zones", map.tic_area_fraction()}};
+  if (packing.packed)
+    j["tic_fraction"]["target"] = target_fraction;
+  else
+    j["tic_fraction"]["source"] = "imported";
+  // Pixel share of every phase over all pixels (void included): what the map holds, packed or
+  // imported, before anything is derived from it.
+  nlohmann::json shares = nlohmann::json::object();
+  for (int p = 0; p < mixture::kPhaseCount; ++p)
+    shares[mixture::to_string(Phase(p))] =
+        map.size() ? double(counts[std::size_t(p)]) / double(map.size()) : 0.0;
+  j["phase_fractions"] = shares;
   j["area_fractions"] = mixture::to_json(mixture::area_fractions(map));
   j["particles"] = {{"count", measured.size()},
                     {"measured_diameter_um", statistics(measured, 1e6)}};

@@ -408,14 +408,7 @@ bool Parameters::boolean(const std::string& key) const {
 
 std::string Parameters::text(const std::string& key) const { return raw(key); }
 
-std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("CERMET_DATA_DIR")) return env;
-#ifdef CERMET_DATA_DIR
-  return CERMET_DATA_DIR;
-#else
-  return std::filesystem::current_path() / "data";
-#endif
-}
+// data_dir() is in install_paths.cpp, beside the other installed-or-source-tree folders.
 
 std::filesystem::path Parameters::path(const std::string& key) const {
   const std::string& text = raw(key);

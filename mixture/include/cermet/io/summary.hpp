@@ -1,5 +1,5 @@
 #pragma once
-// Pieces every summary.json carries: program, version, wall time, host facts.
+// Pieces every summary.json carries: program, version, build provenance, wall time, host facts.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -9,7 +9,8 @@ namespace cermet::io {
 /// The project version (from CMake) and, when built from git, the commit.
 std::string version_string();
 
-/// {"program", "version", "wall_time_s", "threads", "status"} — the common header of summaries.
+/// {"program", "version", "build" (build_info.hpp), "wall_time_s", "threads", "status"} — the
+/// common header of summaries.
 nlohmann::json summary_header(const std::string& program, double wall_time_s, int threads);
 
 }  // namespace cermet::io
