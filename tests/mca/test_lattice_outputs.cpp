@@ -35,7 +35,9 @@ Holed holed_block(double W, double H, double d, double cx, double cy, double R) 
   Holed h;
   h.specimen.width_m = W;
   h.specimen.height_m = H;
-  h.map = homogeneous_map(h.specimen, d / 4, mixture::Phase::Binder, 0.0);
+  // Pixels of √2·0.1 um, incommensurate with d: no site centre falls on a pixel edge, so which
+  // pixel holds a site is not a matter of rounding.
+  h.map = homogeneous_map(h.specimen, std::sqrt(2.0) * 0.1e-6, mixture::Phase::Binder, 0.0);
   for (int j = 0; j < h.map.ny; ++j)
     for (int i = 0; i < h.map.nx; ++i) {
       const double x = (i + 0.5) * h.map.pixel_size_m, y = (j + 0.5) * h.map.pixel_size_m;

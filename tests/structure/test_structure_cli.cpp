@@ -240,12 +240,13 @@ TEST(StructureCli, ImportReportsTheImagesPhaseFractionsNotATarget) {
         f.put(char(disk ? 0 : in_hole ? 255 : 128));
       }
   }
-  const fs::path out = scratch("import_fractions");
-  const CliRun r =
-      run("--import " + image.string() +
-              " --set import.grey_levels=0:tic,128:binder,255:void --out " + out.string(),
-          "import_fractions");
-  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.front());
+  const fs::path out = scratch("import_fractions"), err = scratch("import_fractions.stderr");
+  // Not through run(), which adds --quiet: the console line is part of what is checked.
+  const int status = std::system((kBin.string() + " --import " + image.string() +
+                                  " --set import.grey_levels=0:tic,128:binder,255:void --out " +
+                                  out.string() + " 2> " + err.string())
+                                     .c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(err);
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
   const auto& f = s["results"]["phase_fractions"];
   const double all = 80.0 * 50.0;
@@ -261,9 +262,10 @@ TEST(StructureCli, ImportReportsTheImagesPhaseFractionsNotATarget) {
   EXPECT_FALSE(s["results"]["tic_fraction"].contains("target"));
   // The console line says what the image holds, and names no target.
   std::string line;
-  for (const auto& l : r.stderr_lines)
+  std::istringstream lines(read_file(err));
+  for (std::string l; std::getline(lines, l);)
     if (l.rfind("cermet-structure: ", 0) == 0 && l.find("pixels") != std::string::npos) line = l;
-  ASSERT_FALSE(line.empty());
+  ASSERT_FALSE(line.empty()) << read_file(err);
   EXPECT_EQ(line.find("target"), std::string::npos) << line;
   char expected[64];
   std::snprintf(expected, sizeof expected, "imported: TiC %.4g", double(tic) / all);
