@@ -13,8 +13,11 @@ the MCA's automaton table) and every figure it saves is inspected before it is w
   has its own symmetric scale;
 - every axis that divides by σ_t(NiCr) states its value from the material record (700 MPa here:
   an unusual 733 MPa is used so that a hard-coded 700 cannot pass);
-- no issue numbers in the page's text.
-Exact comparisons: limits and labels are set, not computed.
+- no issue numbers in the page's text; the Versions table shows the build block;
+- cermet-study's Fig. 6 plots (plot_sweep.py) state σ_t on their normalised axes too.
+Exact comparisons: limits and labels are set, not computed. On the report script before this
+test (main at 5946ef3) it fails: the shared scale started at −179 MPa, the load-curve figure was
+1222 px wide, the phase and MCA maps were embedded pictures, no axis named 733 MPa.
 """
 import json
 import os
@@ -133,6 +136,33 @@ def png_width(path):
     return struct.unpack(">I", head[16:20])[0]
 
 
+def sweep_labels_state_sigma_t(root):
+    """cermet-study's Fig. 6 plots (plot_sweep.py) state σ_t on every normalised axis when given
+    --sigma-t-MPa: a two-point synthetic sweep_stats.csv, the figures inspected before saving."""
+    import plot_sweep
+    stats = os.path.join(root, "sweep_stats.csv")
+    cols = {"interface.strength_ratio": [0.5, 2.5], "specimen_failed_mean": [1, 1]}
+    for m, v in (("strength_normalized", 0.8), ("critical_angle_deg", 2.0), ("fracture_energy_normalized_deg", 1.5)):
+        cols.update({f"{m}_mean": [v, 2 * v], f"{m}_ci95_low": [0.9 * v, 1.8 * v],
+                     f"{m}_ci95_high": [1.1 * v, 2.2 * v], f"{m}_n": [3, 3]})
+    write_csv(stats, cols)
+    labels = []
+    original = plot_sweep.save
+
+    def inspecting_save(fig, out_dir, name):
+        for ax in fig.axes:
+            labels.extend(l for l in (ax.get_xlabel(), ax.get_ylabel()) if "sigma_t" in l)
+        original(fig, out_dir, name)
+
+    plot_sweep.save = inspecting_save
+    sys.argv = ["plot_sweep.py", "--stats", stats, "--x", "interface.strength_ratio",
+                "--out-dir", root, "--sigma-t-MPa", f"{SIGMA_T:g}"]
+    plot_sweep.main()
+    check(len(labels) >= 3, f"fig6: {len(labels)} normalised axes found")
+    for label in labels:
+        check(f"{SIGMA_T:g} MPa" in label, f"fig6 axis '{label}' states σ_t = {SIGMA_T:g} MPa")
+
+
 def main():
     root = tempfile.mkdtemp(prefix="cermet_report_")
     try:
@@ -192,6 +222,7 @@ def main():
         check(not hits, f"no issue numbers in the page's text ({hits[:3]})")
         check("9.4.1" in text and "1.10.8" in text and "abc1234" in text,
               "the Versions table shows deal.II, HDF5 and the commit")
+        sweep_labels_state_sigma_t(root)
     finally:
         if os.environ.get("CERMET_KEEP_REPORT_TEST"):
             print(f"kept {root}")
