@@ -116,7 +116,11 @@ def stress_maps(figs, kind, fields_csv, l_um):
     diff = d["difference_MPa"].reshape(shape)
     masked = d["compared"].reshape(shape) == 0
     extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
-    vmax = float(np.nanmax([np.nanmax(mca), np.nanmax(fe)]))
+    # The scale spans what is compared (the load points' contact peaks outside the contour would
+    # leave the rest of the map in the bottom colours); higher values show in the top colour.
+    inside = ~masked if np.any(~masked) else np.ones_like(masked)
+    vmax = float(np.nanmax([np.nanmax(mca[inside]), np.nanmax(fe[inside])]))
+    beyond = float(np.nanmax([np.nanmax(mca), np.nanmax(fe)])) > vmax
     fig, axes = plt.subplots(2, 1, figsize=(FIGURE_WIDTH_IN, 5.0), constrained_layout=True)
     for ax, field, title in zip(axes, [mca, fe], ["MCA", "FE"]):
         im = ax.imshow(field, origin="lower", extent=extent, vmin=0.0, vmax=vmax, cmap="viridis", aspect="equal")
@@ -124,7 +128,8 @@ def stress_maps(figs, kind, fields_csv, l_um):
         ax.set_title(f"{title}: σ_int smoothed at ℓ = {l_um:g} μm ({kind} interfaces)")
         ax.set_ylabel("y (μm)")
     axes[-1].set_xlabel("x (μm)")
-    fig.colorbar(im, ax=axes, label="σ_int (MPa), one scale for both, from 0", shrink=0.9)
+    fig.colorbar(im, ax=axes, label="σ_int (MPa), one scale for both, from 0", shrink=0.9,
+                 extend="max" if beyond else "neither")
     one_scale = figs.save(fig, f"sigma_int_{kind}", f"sigma_int maps, {kind}")
 
     lim = float(np.nanmax(np.abs(np.where(masked, np.nan, diff)))) if np.any(~masked) else 1.0
@@ -200,10 +205,14 @@ def mca_map_figure(figs, kind, csv_path, angle_deg):
     # Marker size in points²: the automaton's width in points at the axis' scale (approximate
     # before layout: the axis spans ~88 % of the figure's width).
     pts_per_um = 0.88 * FIGURE_WIDTH_IN * 72.0 / (w_um + 2 * size_um)
+    # Top of the scale at the 99.5th percentile: the few automata under the mandrel would otherwise
+    # leave the specimen in the bottom colours; they show in the top colour.
+    top = float(np.nanpercentile(s, 99.5))
     sc = ax.scatter(x, y, c=s, s=(1.15 * size_um * pts_per_um) ** 2, marker="h", linewidths=0,
-                    cmap="viridis", vmin=0.0, vmax=float(np.nanmax(s)))
-    fig.colorbar(sc, ax=ax, label="σ_int (MPa), from 0", shrink=0.9)
-    ax.set_title(f"cermet-mca's automaton values at α = {angle_deg:g}° ({kind} interfaces, not smoothed)"
+                    cmap="viridis", vmin=0.0, vmax=top)
+    fig.colorbar(sc, ax=ax, label="σ_int (MPa), from 0", shrink=0.9,
+                 extend="max" if float(np.nanmax(s)) > top else "neither")
+    ax.set_title(f"cermet-mca's automaton values at α = {angle_deg:.3g}° ({kind} interfaces, not smoothed)"
                  if angle_deg is not None else f"cermet-mca's automaton values ({kind} interfaces, not smoothed)")
     ax.set_xlabel("x (μm)")
     ax.set_ylabel("y (μm)")
