@@ -5,7 +5,9 @@
    the installed programs find must be found relative to themselves, not at the prefix they were
    installed to, nor in the source tree.
 2. Every installed program answers --version with the version, git commit, deal.II, HDF5, Boost
-   and compiler, and names the moved prefix's share/cermet as its data, "(installed)".
+   and compiler, and names the moved prefix's share/cermet as its data, "(installed)"; the
+   commit is the source tree's HEAD (read at build time, not at configure time), and
+   $CERMET_DATA_DIR still takes precedence.
 3. The installed cermet-mca runs the installed patch-test scene from a folder outside the source
    and build trees with no CERMET_* variables set: exit 0, a complete summary.json whose material
    files lie in the moved prefix and whose results are the build tree's program's, bit for bit
@@ -73,6 +75,19 @@ def main():
         check(f"data: {share} (installed)" in out, f"{prog} finds its data in the moved prefix")
         check(f"report scripts: {os.path.join(share, 'report')}" in out,
               f"{prog} finds its report scripts in the moved prefix")
+
+    # The commit is the source tree's now, not the one at configure time (read at every build).
+    git = subprocess.run(["git", "-C", args.source, "rev-parse", "--short", "HEAD"],
+                         capture_output=True, text=True)
+    if git.returncode == 0:
+        head = git.stdout.strip()
+        first = run([os.path.join(bindir, "cermet-mca"), "--version"], work, env, "version").splitlines()[0]
+        check(first.endswith("+" + head), f"--version names the source tree's commit {head}: {first}")
+    # $CERMET_DATA_DIR still overrides the installed data.
+    override = dict(env, CERMET_DATA_DIR=os.path.join(work, "elsewhere"))
+    out = run([os.path.join(bindir, "cermet-mca"), "--version"], work, override, "version")
+    check(f"data: {os.path.join(work, 'elsewhere')} (environment)" in out,
+          "CERMET_DATA_DIR overrides the installed data")
 
     # The installed MCA on the installed patch test, against the build tree's program.
     scene = os.path.join(share, "scenes", "patch_test.ini")
