@@ -37,8 +37,8 @@ endif()
 set(CERMET_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 # Installed programs find their data and scripts relative to themselves (install_paths.hpp); a
 # build tree's programs fall back to the source tree.
-file(RELATIVE_PATH CERMET_DATA_FROM_BIN ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
-     ${CMAKE_INSTALL_PREFIX}/${CERMET_INSTALL_DATADIR})
+file(RELATIVE_PATH CERMET_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/cermet)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/cermet_build_config.h.in
                ${_cermet_generated}/cermet_build_config.h @ONLY)
 

@@ -144,10 +144,12 @@ def stress_maps(figs, kind, fields_csv, l_um):
     return one_scale, zoom
 
 
-# Greys of the phases as cermet-structure draws them (mixture/src/mixture/phase_map_png.cpp):
-# binder light, TiC dark, secondary TiC darkest, transition graded by c, void white.
-PHASE_STYLE = [("binder", "NiCr binder", 0.80), ("tic", "TiC", 0.22), ("tic_secondary", "secondary TiC", 0.05),
+# Greys of the phases as cermet-structure draws them (mixture/src/mixture/phase_map_png.cpp, the
+# paper's Figs. 2-4): binder 205, TiC 0, secondary TiC 30, transition from 60 at c = 1 to the
+# binder's grey at c = 0, void 255 (the nano-hardened binder's darkening is not drawn here).
+PHASE_STYLE = [("binder", "NiCr binder", 205 / 255), ("tic", "TiC", 0.0), ("tic_secondary", "secondary TiC", 30 / 255),
                ("transition", "transition (c = 1 … 0)", None), ("void", "void", 1.0)]
+TRANSITION_DARKEST = 60 / 255
 
 
 def phase_map_figure(figs, name, title, h5_path):
@@ -166,7 +168,7 @@ def phase_map_figure(figs, name, title, h5_path):
         if level is not None:
             grey[phase == code] = level
     tr = phase == 3
-    grey[tr] = PHASE_STYLE[1][2] + (PHASE_STYLE[0][2] - PHASE_STYLE[1][2]) * (1.0 - np.clip(c[tr], 0, 1))
+    grey[tr] = TRANSITION_DARKEST + (PHASE_STYLE[0][2] - TRANSITION_DARKEST) * (1.0 - np.clip(c[tr], 0, 1))
     ny, nx = phase.shape
     w_um, h_um = nx * pixel_um, ny * pixel_um
     height_in = min(6.0, FIGURE_WIDTH_IN * h_um / w_um + 1.3)
@@ -178,9 +180,9 @@ def phase_map_figure(figs, name, title, h5_path):
         share = float(np.mean(phase == code))
         if share == 0:
             continue
-        colour = str(level if level is not None else 0.5)
+        colour = str(level if level is not None else 0.5 * (TRANSITION_DARKEST + PHASE_STYLE[0][2]))
         handles.append(Patch(facecolor=colour, edgecolor="k", linewidth=0.5, label=f"{label}: {100 * share:.3g} %"))
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.18 if h_um / w_um < 0.5 else -0.08),
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.3 if h_um / w_um < 0.5 else -0.1),
               ncol=min(len(handles), 5), frameon=False)
     ax.set_title(title)
     ax.set_xlabel("x (μm)")
