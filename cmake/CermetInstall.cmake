@@ -15,6 +15,10 @@ install(TARGETS ${_cermet_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # cermet::structure, cermet::mca, cermet::fe_light (and cermet::fe with the FE module).
 # cermet::warnings and cermet::kernel_flags are in the set only because the static libraries
 # name them as link-only dependencies; they add nothing to a consumer's compile.
+# A new library that one of these links (even PRIVATE: static libraries pass it on as link-only)
+# must join this list, with an EXPORT_NAME and its include folders as $<BUILD_INTERFACE:...> /
+# $<INSTALL_INTERFACE:include>; otherwise CMake stops at generate time ("requires target ... that
+# is not in any export set").
 set(_cermet_libraries cermet_io cermet_mixture cermet_structure cermet_mca cermet_hdf5
                       cermet_warnings cermet_kernel_flags)
 if(TARGET cermet_fe_light)
