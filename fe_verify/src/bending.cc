@@ -1,20 +1,22 @@
 // Problem B: three-point bending of the specimen (docs/theory/bending-test.md §1) up to the
 // pre-fracture angle of the MCA–FE comparison (bending.comparison_angle_deg, paper Fig. 8: 3.5°).
 //
-// Supports and mandrel are the rigid cylinders of the scene (scene::BendingFixture): two under
-// the specimen at x = W/2 ± L/2, one on top at mid-span that moves down by the deflection f
-// (α = 2·arctan(2f/L)). Contact is frictionless, enforced by a penalty on the gap g = |x + u − c|
-// − R at the quadrature points of the bottom and top faces: traction t = −k·g·n for g < 0 with
-// k = fe.contact_penalty · E_binder / h_cell, differentiated consistently for Newton. Point loads
-// are singular in 2D (infinite stress): the cylinders spread the load over a Hertz-like contact
-// width, as the MCA's rigid cylinders do.
+// Load points (docs/theory/fe-newton.md §1). By default (bending.load_contact = patch) the MCA's
+// load patches: a flat shoe at each cylinder pushes the face under it through the weighted mean
+// penetration δ̄ (weight cos²(πt/2w)), force K·δ̄, so that both solvers load the specimen alike;
+// in small strain δ̄ is linear in u and the tangent is rank one per patch. With the other laws
+// (which have no continuum counterpart) the cylinders are rigid and frictionless, enforced by a
+// penalty on the gap g = |x + u − c| − R at the face quadrature points: traction t = −k·g·n for
+// g < 0, k = fe.contact_penalty · E_binder / h_cell, differentiated consistently for Newton.
+// Two supports under the specimen at x = W/2 ± L/2, the mandrel on top at mid-span moving down
+// by the deflection f (α = 2·arctan(2f/L)).
 //
-// The only rigid-body mode the contacts leave free, the horizontal translation, is removed by
-// pinning u_x at the bottom vertex under the mandrel. Before any support carries load (the first
-// iterate) the contact set of a support is empty and the tangent singular; then the point(s) with
-// the smallest gap act as contacts at their current gap (the force may pull),
-// so that one Newton step brings the support into contact. Such an iterate is never accepted as
-// converged, so the regularisation cannot change a solution.
+// The only rigid-body mode the load points leave free, the horizontal translation, is removed by
+// pinning u_x at the bottom vertex under the mandrel. Before a support carries load (the first
+// iterate) its stiffness would be missing and the tangent singular; then it enters the tangent
+// anyway (patch: its one-sided derivative; cylinders: the point(s) with the smallest gap act as
+// contacts at their current gap), so that one Newton step brings the support into contact. Such
+// an iterate is never accepted as converged, so the regularisation cannot change a solution.
 #include <deal.II/base/timer.h>
 #include <deal.II/fe/fe_values.h>
 
@@ -168,8 +170,9 @@ void BendingProblem::make_load_patches() {
       if (id != 2 && id != 3) continue;
       bool near = false;
       for (int c = 0; c < 3; ++c)
-        near |= cylinders_[c].boundary == id &&
-                std::abs(cell->face(face)->center()[0] - cylinders_[c].centre[0]) < w + cell_size_m_;
+        near |=
+            cylinders_[c].boundary == id &&
+            std::abs(cell->face(face)->center()[0] - cylinders_[c].centre[0]) < w + cell_size_m_;
       if (!near) continue;
       face_values_.reinit(cell, face);
       cell->get_dof_indices(dofs);
@@ -192,7 +195,7 @@ void BendingProblem::make_load_patches() {
   for (int c = 0; c < 3; ++c) {
     const double integral = Utilities::MPI::sum(weight_integral[c], mpi_communicator_);
     const std::vector<std::pair<types::global_dof_index, double>> mine(local[c].begin(),
-                                                                        local[c].end());
+                                                                       local[c].end());
     std::map<types::global_dof_index, double> all;
     for (const auto& part : Utilities::MPI::all_gather(mpi_communicator_, mine))
       for (const auto& [dof, value] : part) all[dof] += value;

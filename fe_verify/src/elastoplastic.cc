@@ -536,7 +536,8 @@ unsigned ElastoplasticProblem::solve_linear(const Vector& b, Vector& x, double r
     }
     const double per_decade = iterations / decades;
     if (std::getenv("CERMET_FE_DEBUG") && is_root())
-      std::fprintf(stderr, "    CG: %u iterations to %.1e (%s AMG, %.1f per decade, baseline %.1f)\n",
+      std::fprintf(stderr,
+                   "    CG: %u iterations to %.1e (%s AMG, %.1f per decade, baseline %.1f)\n",
                    iterations, relative_tolerance, amg_fresh_ ? "fresh" : "reused", per_decade,
                    amg_iterations_per_decade_);
     if (amg_fresh_) {

@@ -60,9 +60,9 @@ struct QuadraturePointData {
 
 /// The cost of the linear algebra: what one load increment (or the whole run) spent.
 struct LinearAlgebraCost {
-  double assembly_s = 0;          ///< tangent and residual assembly (line-search trials included)
-  double preconditioner_s = 0;    ///< AMG hierarchy builds or direct factorisations
-  double solve_s = 0;             ///< Krylov iterations or triangular solves
+  double assembly_s = 0;        ///< tangent and residual assembly (line-search trials included)
+  double preconditioner_s = 0;  ///< AMG hierarchy builds or direct factorisations
+  double solve_s = 0;           ///< Krylov iterations or triangular solves
   int assemblies = 0, preconditioner_builds = 0, linear_solves = 0, linear_iterations = 0;
   int max_linear_iterations = 0;  ///< of one solve
   void add(const LinearAlgebraCost& other);

@@ -38,7 +38,8 @@ void print_bench(const nlohmann::json& problem, const std::string& label) {
   const double linear_s = t.at("preconditioner_s").get<double>() + t.at("solve_s").get<double>();
   const double dofs = d.at("dofs").get<double>();
   // Throughput of the linear algebra: DoFs times Newton corrections per second of setup + solve.
-  const double throughput = linear_s > 0 ? dofs * t.at("newton_iterations").get<int>() / linear_s : 0;
+  const double throughput =
+      linear_s > 0 ? dofs * t.at("newton_iterations").get<int>() / linear_s : 0;
   std::printf("%-10s %10.0f %9.4g %9.3f %11.3f %9.3f %9.3f %7d %7d %7d %8d %6d %9.3g %6d\n",
               label.c_str(), dofs, d.at("cell_size_um").get<double>(),
               t.at("setup_s").get<double>(), t.at("assembly_s").get<double>(),

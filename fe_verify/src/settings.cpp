@@ -58,7 +58,7 @@ void declare_fe_parameters(io::ParameterSchema& s) {
          "The AMG hierarchy is reused until a solve needs this factor times the iterations per "
          "decade of the solve right after the last rebuild (1: rebuild at every solve)");
   s.integer("fe.amg_smoother_sweeps", 2, 1, 20, "Chebyshev smoother sweeps per AMG level");
-  s.real("fe.amg_aggregation_threshold", 0.02, 0.0, 1.0, "",
+  s.real("fe.amg_aggregation_threshold", 1e-4, 0.0, 1.0, "",
          "AMG aggregation drops couplings weaker than this fraction of the diagonal");
   s.boolean("fe.amg_rotation_mode", true,
             "AMG near-null space with the in-plane rigid rotation besides the two translations");
@@ -130,8 +130,7 @@ Settings read_settings(const io::Parameters& p) {
                     : ls == "cg_amg" ? LinearSolver::CgAmg
                                      : LinearSolver::Auto;
   s.linear.tolerance_floor = p.real("fe.linear_tolerance");
-  s.linear.forcing =
-      p.text("fe.forcing") == "fixed" ? Forcing::Fixed : Forcing::EisenstatWalker;
+  s.linear.forcing = p.text("fe.forcing") == "fixed" ? Forcing::Fixed : Forcing::EisenstatWalker;
   s.linear.forcing_max = p.real("fe.forcing_max");
   s.linear.amg_rebuild_factor = p.real("fe.amg_rebuild_factor");
   s.linear.amg_rotation_mode = p.boolean("fe.amg_rotation_mode");

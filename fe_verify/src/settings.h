@@ -45,8 +45,11 @@ struct LinearSettings {
   /// iterations per decade of residual reduction that the fresh hierarchy needed.
   double amg_rebuild_factor = 1.5;
   bool amg_rotation_mode = true;  ///< near-null space: translations and the in-plane rotation
-  int amg_smoother_sweeps = 2;            ///< Chebyshev sweeps per level
-  double amg_aggregation_threshold = 0.02;  ///< couplings weaker than this are dropped
+  int amg_smoother_sweeps = 2;    ///< Chebyshev sweeps per level
+  /// Couplings weaker than this fraction of the diagonal are dropped in aggregation. 1e-4, not
+  /// step-42's 0.02: the plastic tangent's weak directions must stay in the aggregates (measured,
+  /// docs/theory/fe-newton.md §3: 16 % fewer CG iterations and 30 % less solve time).
+  double amg_aggregation_threshold = 1e-4;
 };
 
 struct Settings {

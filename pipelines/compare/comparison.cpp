@@ -1,7 +1,7 @@
 #include "compare/comparison.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -193,19 +193,18 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
         {"rule",
          "eq_plastic_strain of each solver smoothed with the sigma_int kernel; a grid point is "
          "plastic where the smoothed value exceeds threshold_eq_plastic_strain"},
-        {"compared_region", to_json(zone_overlap(smoothed.mca_eq_plastic_strain,
-                                                 smoothed.fe_eq_plastic_strain, mask,
-                                                 s.plastic_threshold),
-                                    "mca", "fe")},
-        {"whole_specimen", to_json(zone_overlap(smoothed.mca_eq_plastic_strain,
-                                                smoothed.fe_eq_plastic_strain, everywhere,
-                                                s.plastic_threshold),
-                                   "mca", "fe")},
+        {"compared_region",
+         to_json(zone_overlap(smoothed.mca_eq_plastic_strain, smoothed.fe_eq_plastic_strain, mask,
+                              s.plastic_threshold),
+                 "mca", "fe")},
+        {"whole_specimen",
+         to_json(zone_overlap(smoothed.mca_eq_plastic_strain, smoothed.fe_eq_plastic_strain,
+                              everywhere, s.plastic_threshold),
+                 "mca", "fe")},
         {"max_smoothed_eq_plastic_strain",
          {{"mca", max_of(smoothed.mca_eq_plastic_strain)},
           {"fe", max_of(smoothed.fe_eq_plastic_strain)}}},
-        {"max_eq_plastic_strain",
-         {{"mca", max_of(mca_ep.value)}, {"fe", max_of(fe_ep.value)}}}};
+        {"max_eq_plastic_strain", {{"mca", max_of(mca_ep.value)}, {"fe", max_of(fe_ep.value)}}}};
   }
   const auto main = compare_on_grid(grid, mca_smooth, fe_smooth, mask, s.extremes, separation);
   // The same kernel on the FE values at the automaton centres: what remains of the difference
@@ -282,10 +281,10 @@ nlohmann::json compare_bending(const fs::path& mca_dir, const fs::path& fe_dir,
   j["plastic"] = plastic_json;
   // The load curves up to the comparison angle: the FE's quasi-static curve is the reference;
   // the MCA's is dynamic (it rings about the quasi-static curve at the specimen's period).
-  const CurveDifference load = compare_curves(
-      force_angle_curve(Table::read_csv(mca_dir / "series.csv")),
-      force_angle_curve(Table::read_csv(fe_dir / "load_curve.csv")), 0.5 * s.comparison_angle_deg,
-      s.comparison_angle_deg);
+  const CurveDifference load =
+      compare_curves(force_angle_curve(Table::read_csv(mca_dir / "series.csv")),
+                     force_angle_curve(Table::read_csv(fe_dir / "load_curve.csv")),
+                     0.5 * s.comparison_angle_deg, s.comparison_angle_deg);
   j["load_curve"] = {
       {"rule",
        "mandrel force per unit thickness against the bending angle, linearly interpolated; "

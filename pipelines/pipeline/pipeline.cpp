@@ -423,10 +423,10 @@ StagePlan Driver::plan_compare() {
         const auto dh = rve[k]["hardening_slope_GPa"]["relative_difference"];
         checks.push_back(compare::make_check(
             "RVE hardening slope |MCA / FE - 1|, " + k,
-            dh.is_number() ? std::abs(dh.get<double>()) : NAN, "<=",
-            tol.max_hardening_slope_difference,
-            "the slope after yield is a small difference of stresses (a few GPa against a "
-            "modulus of ~300 GPa): the 5 % modulus tolerance and the MCA's yielding of whole "
+            dh.is_number() ? std::abs(dh.get<double>()) : NAN,
+            "<=", tol.max_hardening_slope_difference,
+            "the slope after yield is ~3 % of the modulus (8-13 GPa against ~300 GPa), a small "
+            "difference of stresses: the 5 % modulus tolerance and the MCA's yielding of whole "
             "automata (a binder ligament yields in steps of one automaton) widen it to 25 %"));
       }
       if (rve.contains("narrow") && rve.contains("wide")) {

@@ -144,6 +144,64 @@ def stress_maps(figs, kind, fields_csv, l_um):
     return one_scale, zoom
 
 
+def plastic_maps(figs, kind, fields_csv, plastic, l_um):
+    """Both solvers' smoothed equivalent plastic strain on one colour scale from 0, with each
+    zone's outline (smoothed value above the comparison's threshold): the plastic zones that the
+    intersection-over-union check compares."""
+    d = read_csv(fields_csv)
+    if "mca_eq_plastic_strain" not in d or "fe_eq_plastic_strain" not in d:
+        return ""
+    nx = int(d["i"].max()) + 1
+    ny = int(d["j"].max()) + 1
+    shape = (ny, nx)
+    x = d["x_um"].reshape(shape)
+    y = d["y_um"].reshape(shape)
+    mca = d["mca_eq_plastic_strain"].reshape(shape)
+    fe = d["fe_eq_plastic_strain"].reshape(shape)
+    masked = d["compared"].reshape(shape) == 0
+    threshold = get(plastic, "compared_region", "threshold_eq_plastic_strain", default=2e-4)
+    extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
+    inside = ~masked if np.any(~masked) else np.ones_like(masked)
+    vmax = float(np.nanmax([np.nanmax(mca[inside]), np.nanmax(fe[inside])]))
+    vmax = vmax if vmax > 0 else 1e-3
+    beyond = float(np.nanmax([np.nanmax(mca), np.nanmax(fe)])) > vmax
+    fig, axes = plt.subplots(2, 1, figsize=(FIGURE_WIDTH_IN, 5.0), constrained_layout=True)
+    for ax, field, title in zip(axes, [mca, fe], ["MCA", "FE"]):
+        im = ax.imshow(field, origin="lower", extent=extent, vmin=0.0, vmax=vmax, cmap="magma", aspect="equal")
+        ax.contour(x, y, masked.astype(float), levels=[0.5], colors="white", linewidths=0.8)
+        ax.contour(x, y, np.nan_to_num(field), levels=[threshold], colors="cyan", linewidths=0.8)
+        ax.set_title(f"{title}: equivalent plastic strain smoothed at ℓ = {l_um:g} μm ({kind}); cyan: > {threshold:g}")
+        ax.set_ylabel("y (μm)")
+    axes[-1].set_xlabel("x (μm)")
+    fig.colorbar(im, ax=axes, label="ε̄_p, one scale for both, from 0", shrink=0.9,
+                 extend="max" if beyond else "neither")
+    return figs.save(fig, f"eq_plastic_strain_{kind}", f"equivalent plastic strain maps, {kind}")
+
+
+def plastic_table(comparison):
+    rows = []
+    for kind, b in comparison.get("bending", {}).items():
+        p = b.get("plastic")
+        if not isinstance(p, dict):
+            continue
+        for region in ("compared_region", "whole_specimen"):
+            z = p.get(region, {})
+            rows.append([esc(kind), esc(region.replace("_", " ")), fmt(z.get("area_fraction_mca")), fmt(z.get("area_fraction_fe")),
+                         fmt(z.get("intersection_over_union")), fmt(z.get("grid_points"))])
+    if not rows:
+        return "<p>No plastic strain in the compared runs (elastic comparison).</p>"
+    return table(["interfaces", "region", "plastic area fraction MCA", "FE", "intersection over union", "grid points"], rows)
+
+
+def load_difference_table(comparison):
+    rows = []
+    for kind, b in comparison.get("bending", {}).items():
+        lc = b.get("load_curve", {})
+        rows.append([esc(kind), fmt(lc.get("angle_deg")), fmt(lc.get("mca_force_N_per_m")), fmt(lc.get("fe_force_N_per_m")),
+                     fmt(lc.get("relative_difference_at_angle")), fmt(lc.get("max_difference_over_force_at_angle"))])
+    return table(["interfaces", "angle (°)", "MCA force (N/m)", "FE force (N/m)", "(MCA − FE)/FE", "max |MCA − FE| / F_FE, second half"], rows)
+
+
 # Greys of the phases as cermet-structure draws them (mixture/src/mixture/phase_map_png.cpp, the
 # paper's Figs. 2-4): binder 205, TiC 0, secondary TiC 30, transition from 60 at c = 1 to the
 # binder's grey at c = 0, void 255 (the nano-hardened binder's darkening is not drawn here).
@@ -494,12 +552,20 @@ def main():
         elif f.get("mca_stress_png"):
             body.append(f"<figure>{Figures.embed_file(f['mca_stress_png'], 'MCA stress map')}<figcaption>cermet-mca's own map, {esc(k)} interfaces</figcaption></figure>")
     body.append(bending_tables(comparison))
+    body.append("<h3>Plastic zones</h3>")
+    body.append("<p>Each solver's equivalent plastic strain, smoothed with the σ_int kernel; a grid point is plastic where the smoothed value exceeds the threshold (cyan outline). The check compares the two zones inside the compared region by intersection over union.</p>")
+    for kind, f in kinds.items():
+        b = comparison.get("bending", {}).get(kind, {})
+        if figs and f.get("fields_csv") and isinstance(b.get("plastic"), dict):
+            body.append(plastic_maps(figs, kind, f["fields_csv"], b["plastic"], sm.get("length_um", 0)))
+    body.append(plastic_table(comparison))
     body.append("<h3>Interface gradients, narrow vs wide</h3>")
     body.append(gradient_table(comparison))
 
     body.append("<h2>Load curves</h2>")
     if figs:
         body.append(load_curves(figs, kinds, normalising_stress_text(rep)))
+    body.append(load_difference_table(comparison))
     body.append("<h2>RVE and the multiscale loop</h2>")
     if figs:
         body.append(rve_curves(figs, kinds))

@@ -44,7 +44,8 @@ TEST(Curves, ProportionalCurvesDifferByTheirRatio) {
 // 50 samples hit x = 3.375 only approximately: tolerance 0.01.
 TEST(Curves, RingingShowsInTheWindowNotAtANode) {
   Curve a = line(1.0, 3.5, 3500);
-  for (std::size_t k = 0; k < a.x.size(); ++k) a.y[k] *= 1.0 + 0.2 * std::sin(2 * M_PI * a.x[k] / 0.5);
+  for (std::size_t k = 0; k < a.x.size(); ++k)
+    a.y[k] *= 1.0 + 0.2 * std::sin(2 * M_PI * a.x[k] / 0.5);
   const auto d = compare_curves(a, line(1.0, 3.5, 10), 1.75, 3.5);
   EXPECT_NEAR(d.relative_difference_end, 0.0, 1e-9);
   EXPECT_NEAR(d.max_difference_over_end, 0.2 * 3.375 / 3.5, 0.01);

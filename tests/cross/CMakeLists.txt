@@ -1,44 +1,65 @@
 # ctest cross-validation: the MCA against the FE on the same phase maps, through the
-# pipeline users run: one run of the main job (data/scenes/default.ini) sets up the outputs;
-# each check of its comparison
-# stage is then its own test, so a failure names the check, its value and its tolerance. The
-# default scene is elastic in bending (its header says why), as the comparison's tolerances assume.
+# pipeline users run: one run of the main job (data/scenes/default.ini, elastic-plastic) sets up
+# the outputs, one run of the same scene with effects.plasticity = false the elastic ones; each
+# check of their comparison stages is then its own test, so a failure names the check, its value
+# and its tolerance.
 if(NOT TARGET cermet-pipeline)
   return()
 endif()
 
 set(_pipeline $<TARGET_FILE:cermet-pipeline>)
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+set(_out_elastic ${CMAKE_CURRENT_BINARY_DIR}/out_elastic)
 set(_scene ${PROJECT_SOURCE_DIR}/data/scenes/default.ini)
 set(_check /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline.py)
 
-add_test(NAME cross_pipeline_elastic
+add_test(NAME cross_pipeline_plastic
   COMMAND ${_pipeline} --quiet --scene ${_scene} --out ${_out}
           --threads 2)
-set_tests_properties(cross_pipeline_elastic PROPERTIES FIXTURES_SETUP cross_outputs PROCESSORS 2
+set_tests_properties(cross_pipeline_plastic PROPERTIES FIXTURES_SETUP cross_outputs PROCESSORS 2
                      TIMEOUT 1500 LABELS "cross;pipeline")
+# The elastic comparison: the stages up to the comparison (the report is the main job's).
+add_test(NAME cross_pipeline_elastic
+  COMMAND ${_pipeline} --quiet --scene ${_scene} --out ${_out_elastic} --threads 2
+          --set effects.plasticity=false --set pipeline.stages=mixture,structure,mca,fe,compare)
+set_tests_properties(cross_pipeline_elastic PROPERTIES FIXTURES_SETUP cross_outputs_elastic
+                     PROCESSORS 2 TIMEOUT 1500 LABELS "cross;pipeline")
 
-# name | substring of the comparison checks it asserts (all that match must pass).
+# name | summary | substring of the comparison checks it asserts (all that match must pass).
 # The paper's narrow/wide gradient ratio (>= 1.5) is reported in the report, not asserted here: at
 # the default resolution (d = 0.6 um, FE grid 0.5 um, derivative length 0.6 um) ideal fields, a
 # step against a 0.8 um ramp, give only 1.49-1.51 (docs/theory/interface-gradient.md section 5),
-# so the check cannot tell the model's physics from the resolution (measured: MCA 1.31, FE 1.56,
-# while the two sigma_int maps agree to 1-2 % L2).
+# so the check cannot tell the model's physics from the resolution; in the elastic-plastic state
+# both solvers put it below 1 (measured: MCA 0.63, FE 0.98, while the two sigma_int maps agree to
+# 3-6 % L2; README, known limitations).
 set(_checks
-  "bending_l2_narrow|sigma_int relative L2, MCA vs FE, narrow"
-  "bending_correlation_narrow|sigma_int Pearson correlation, MCA vs FE, narrow"
-  "bending_l2_wide|sigma_int relative L2, MCA vs FE, wide"
-  "bending_correlation_wide|sigma_int Pearson correlation, MCA vs FE, wide"
-  "rve_modulus|RVE effective Young's modulus"
-  "multiscale_stiffness|multiscale bending stiffness")
+  "plastic_l2_narrow|out|sigma_int relative L2, MCA vs FE, narrow"
+  "plastic_correlation_narrow|out|sigma_int Pearson correlation, MCA vs FE, narrow"
+  "plastic_l2_wide|out|sigma_int relative L2, MCA vs FE, wide"
+  "plastic_correlation_wide|out|sigma_int Pearson correlation, MCA vs FE, wide"
+  "plastic_zone_overlap|out|plastic zone intersection over union"
+  "plastic_load|out|mandrel force at the comparison angle"
+  "rve_modulus|out|RVE effective Young's modulus"
+  "rve_hardening_slope|out|RVE hardening slope"
+  "multiscale_stiffness|out|multiscale bending stiffness"
+  "elastic_l2|out_elastic|sigma_int relative L2"
+  "elastic_correlation|out_elastic|sigma_int Pearson correlation"
+  "elastic_load|out_elastic|mandrel force at the comparison angle")
 set(_check_tests cross_report_offline)
 foreach(entry ${_checks})
   string(REPLACE "|" ";" entry "${entry}")
   list(GET entry 0 name)
+  list(GET entry 1 dir)
+  list(GET entry 2 pattern)
   list(APPEND _check_tests cross_${name})
-  list(GET entry 1 pattern)
-  add_test(NAME cross_${name} COMMAND ${_check} checks ${_out}/summary.json "${pattern}")
-  set_tests_properties(cross_${name} PROPERTIES FIXTURES_REQUIRED cross_outputs LABELS "cross")
+  add_test(NAME cross_${name}
+           COMMAND ${_check} checks ${CMAKE_CURRENT_BINARY_DIR}/${dir}/summary.json "${pattern}")
+  if(dir STREQUAL "out")
+    set(_fixture cross_outputs)
+  else()
+    set(_fixture cross_outputs_elastic)
+  endif()
+  set_tests_properties(cross_${name} PROPERTIES FIXTURES_REQUIRED ${_fixture} LABELS "cross")
 endforeach()
 
 # The report opens offline: every picture embedded, no external script, style sheet or font.

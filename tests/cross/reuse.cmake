@@ -1,4 +1,4 @@
-# Reruns the pipeline of cross_pipeline_elastic: first unchanged (every stage reused), then with a
+# Reruns the pipeline of cross_pipeline_plastic: first unchanged (every stage reused), then with a
 # new smoothing length (compare and report rerun, the simulations are reused).
 foreach(var PIPELINE SCENE OUT CHECK)
   if(NOT DEFINED ${var})
