@@ -1,18 +1,23 @@
 # mixture/ — the base every other module stands on:
-#   cermet_io:      scene parameters, errors and exit codes, staged outputs, progress, summaries,
-#                   and the raster canvas (text, legends, scale bar, PNG) every picture is drawn on;
+#   cermet_io:      scene parameters, errors and exit codes, checked input and output files (text
+#                   and the one HDF5 layer), staged outputs, progress, summaries, and the raster
+#                   canvas (text, legends, scale bar, PNG) every picture is drawn on;
 #   cermet_mixture: material records, mixing laws, transition profiles, pair strength, the J2
 #                   return map, the phase map with its HDF5/PNG/image I/O, and the interface-
 #                   gradient operator both solvers and their comparison use.
 add_library(cermet_io
+  src/io/errors.cpp
   src/io/input_file.cpp
+  src/io/output_file.cpp
+  src/io/hdf5_file.cpp
   src/io/canvas.cpp
   src/io/parameters.cpp
   src/io/progress.cpp
   src/io/staged_output.cpp
   src/io/summary.cpp)
 target_include_directories(cermet_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cermet_io PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG cermet_warnings)
+target_link_libraries(cermet_io PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE cermet::hdf5 PNG::PNG cermet_warnings)
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE CERMET_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 target_compile_definitions(cermet_io PRIVATE

@@ -40,7 +40,7 @@ function(cermet_add_cli_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "cli;${ARG_LABELS}")
 endfunction()
 
-foreach(part mixture structure mca fe cross study docs)
+foreach(part mixture structure mca fe cross study robustness fuzz docs)
   if(part IN_LIST CERMET_SKIP_PARTS)
     continue()
   endif()

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/mixture/interface_gradient.hpp"
 #include "cermet/scene/interface_metric.hpp"
 
@@ -218,24 +219,34 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
   data_out.add_data_vector(rank, "mpi_rank", DataOut<2>::type_cell_data);
   data_out.build_patches(problem_.mapping(), problem_.settings().degree);
 
-  const std::string pvtu =
-      data_out.write_vtu_with_pvtu_record(dir.string() + "/", base, step, comm, 4, 0);
-  pvd_records_.emplace_back(time, pvtu);
+  // deal.II checks its own writes (ExcIO and friends); a failure there is a file that cannot be
+  // written (a full disk, no permission), reported as such in one line.
+  const auto write_files = [&] {
+    const std::string pvtu =
+        data_out.write_vtu_with_pvtu_record(dir.string() + "/", base, step, comm, 4, 0);
+    pvd_records_.emplace_back(time, pvtu);
 
-  // HDF5 + XDMF; duplicate vertices are kept so that jumps at interfaces survive.
-  DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(false, true));
-  data_out.write_filtered_data(filter);
-  const std::string h5 = base + "_" + Utilities::int_to_string(step, 4) + ".h5";
-  data_out.write_hdf5_parallel(filter, (dir / h5).string(), comm);
-  xdmf_entries_.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
-  files_.push_back(pvtu);
-  files_.push_back(h5);
+    // HDF5 + XDMF; duplicate vertices are kept so that jumps at interfaces survive.
+    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(false, true));
+    data_out.write_filtered_data(filter);
+    const std::string h5 = base + "_" + Utilities::int_to_string(step, 4) + ".h5";
+    data_out.write_hdf5_parallel(filter, (dir / h5).string(), comm);
+    xdmf_entries_.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
+    files_.push_back(pvtu);
+    files_.push_back(h5);
 
-  // The records list every step so far; write_xdmf_file needs the patches of a DataOut.
-  data_out.write_xdmf_file(xdmf_entries_, (dir / (base + ".xdmf")).string(), comm);
-  if (problem_.is_root()) {
-    std::ofstream pvd(dir / (base + ".pvd"));
-    DataOutBase::write_pvd_record(pvd, pvd_records_);
+    // The records list every step so far; write_xdmf_file needs the patches of a DataOut.
+    data_out.write_xdmf_file(xdmf_entries_, (dir / (base + ".xdmf")).string(), comm);
+    if (problem_.is_root()) {
+      std::ofstream pvd(dir / (base + ".pvd"));
+      DataOutBase::write_pvd_record(pvd, pvd_records_);
+      io::check_written(pvd, dir / (base + ".pvd"));
+    }
+  };
+  try {
+    write_files();
+  } catch (const dealii::ExceptionBase&) {
+    throw io::OutputError(io::output_message(dir / base, "the field files (VTU, HDF5, XDMF)"));
   }
 }
 

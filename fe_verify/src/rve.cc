@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "elastoplastic.h"
 #include "postprocess.h"
 #include "problems.h"
@@ -307,6 +308,7 @@ nlohmann::json RveProblem::uniaxial_curve(const std::filesystem::path& dir,
       csv << p.strain[0] << ',' << p.strain[1] << ',' << p.strain[2] << ',' << p.stress[0] * 1e-6
           << ',' << p.stress[1] * 1e-6 << ',' << p.stress[2] * 1e-6 << ','
           << p.stress[3] / kSqrt2 * 1e-6 << ',' << p.plastic_area_fraction << '\n';
+    io::check_written(csv, dir / (prefix + "rve_curve.csv"));
   }
   return j;
 }

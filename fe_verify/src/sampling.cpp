@@ -1,7 +1,5 @@
 #include "sampling.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -10,6 +8,8 @@
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/hdf5_file.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/mixture/interface_gradient.hpp"
 
 namespace cermet::fe {
@@ -129,7 +129,7 @@ namespace {
 
 std::ofstream open_csv(const std::filesystem::path& file) {
   std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  io::check_written(out, file);
   out << std::setprecision(10);
   return out;
 }
@@ -149,42 +149,6 @@ constexpr const char* kSampleHeader =
     "sigma_int_MPa,dsigma_int_dx_MPa_per_um,dsigma_int_dy_MPa_per_um,sigma_xx_MPa,sigma_yy_MPa,"
     "sigma_zz_MPa,sigma_xy_MPa,sigma_mean_MPa,eq_plastic_strain,ux_um,uy_um";
 
-struct Handle {
-  hid_t id = -1;
-  herr_t (*close)(hid_t) = nullptr;
-  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-  ~Handle() {
-    if (id >= 0 && close) close(id);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator hid_t() const { return id; }
-};
-
-void write_2d(hid_t file, const char* name, const std::vector<double>& data, int nx, int ny) {
-  const hsize_t dims[2] = {hsize_t(ny), hsize_t(nx)};
-  Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  Handle set(
-      H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      H5Dclose);
-  if (set < 0 || H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw std::runtime_error(std::string("HDF5: cannot write dataset ") + name);
-}
-
-void write_attr(hid_t obj, const char* name, double v) {
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &v);
-}
-
-void write_attr(hid_t obj, const char* name, const std::string& v) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, v.size() + 1);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  H5Awrite(attr, type, v.c_str());
-}
-
 }  // namespace
 
 void write_samples_csv(const std::filesystem::path& file, const std::vector<FieldSample>& samples) {
@@ -196,19 +160,18 @@ void write_samples_csv(const std::filesystem::path& file, const std::vector<Fiel
     write_sample_columns(out, s);
     out << '\n';
   }
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  io::check_written(out, file);
 }
 
 void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
                      const std::vector<FieldSample>& samples) {
-  Handle f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (f < 0) throw std::runtime_error("HDF5: cannot create " + file.string());
+  io::h5::Writer f(file);
   const std::size_t n = samples.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto field = [&](const char* name, auto get) {
     std::vector<double> d(n);
     for (std::size_t k = 0; k < n; ++k) d[k] = samples[k].found ? get(samples[k]) : nan;
-    write_2d(f, name, d, g.nx, g.ny);
+    f.write(name, d, {std::uint64_t(g.ny), std::uint64_t(g.nx)});
   };
   field("sigma_int_MPa", [](const FieldSample& s) { return s.sigma_int_Pa * 1e-6; });
   field("dsigma_int_dx_MPa_per_um",
@@ -223,13 +186,14 @@ void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
   field("eq_plastic_strain", [](const FieldSample& s) { return s.eq_plastic_strain; });
   field("ux_um", [](const FieldSample& s) { return s.displacement_m[0] * 1e6; });
   field("uy_um", [](const FieldSample& s) { return s.displacement_m[1] * 1e6; });
-  write_attr(f, "origin_x_um", g.x0_m * 1e6);
-  write_attr(f, "origin_y_um", g.y0_m * 1e6);
-  write_attr(f, "spacing_um", g.spacing_m * 1e6);
-  write_attr(f, "layout",
-             std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
-                         "origin + (i + 0.5, j + 0.5) * spacing"));
-  write_attr(f, "source", std::string("cermet-fe"));
+  f.attribute("/", "origin_x_um", g.x0_m * 1e6);
+  f.attribute("/", "origin_y_um", g.y0_m * 1e6);
+  f.attribute("/", "spacing_um", g.spacing_m * 1e6);
+  f.attribute("/", "layout",
+              std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
+                          "origin + (i + 0.5, j + 0.5) * spacing"));
+  f.attribute("/", "source", std::string("cermet-fe"));
+  f.close();
 }
 
 nlohmann::json to_json(const FieldSample& s) {

@@ -6,6 +6,7 @@
 
 #include "cermet/fe/fe_run.hpp"
 #include "cermet/io/errors.hpp"
+#include "cermet/io/keyed_input.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 
 namespace cermet::fe {
@@ -167,7 +168,8 @@ mixture::PhaseMap load_phase_map(const Settings& s,
                                  const io::Parameters& params, const std::string& key) {
   using mixture::PhaseMap;
   if (file) {
-    PhaseMap map = mixture::read_phase_map_hdf5(*file);
+    PhaseMap map =
+        io::read_for_key(params, key, [&] { return mixture::read_phase_map_hdf5(*file); });
     map.validate(file->string());
     if (s.problem == Problem::Bending) {
       const double tol = 0.5 * map.pixel_size_m;

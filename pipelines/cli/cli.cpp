@@ -1,10 +1,12 @@
 #include "cli.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/hdf5_file.hpp"
 
 namespace cermet::cli {
 
@@ -31,7 +33,21 @@ void echo_parameters(const std::string& program, const CommonOptions& opts,
   std::cerr << os.str();
 }
 
+namespace {
+/// "program: kind: message" on stderr as one printable line of at most io::kMaxMessageBytes.
+int report(const Program& program, const char* kind, const std::string& message, int code) {
+  const std::string prefix = program.name + ": " + kind + ": ";
+  const std::size_t room =
+      io::kMaxMessageBytes > prefix.size() + 16 ? io::kMaxMessageBytes - prefix.size() : 16;
+  std::fprintf(stderr, "%s%s\n", prefix.c_str(), io::printable(message, room).c_str());
+  return code;
+}
+}  // namespace
+
 int run_program(const Program& program, int argc, char** argv) {
+  // One line per failure and no crash after it: HDF5's error stack silent for every caller, and
+  // no exit-time clean-up of files a failed run left open (hdf5_file.hpp).
+  io::h5::prepare_library_for_program();
   try {
     CommonOptions opts;
     po::options_description desc("Options");
@@ -47,6 +63,13 @@ int run_program(const Program& program, int argc, char** argv) {
     po::positional_options_description pos;
     if (!program.positional.empty()) pos.add(program.positional.c_str(), -1);
 
+    // "--set" with nothing after it, or with the next option after it, is a forgotten value:
+    // say so, instead of what boost makes of it ("too many positional options").
+    for (int k = 1; k < argc; ++k)
+      if (std::strcmp(argv[k], "--set") == 0 && (k + 1 == argc || argv[k + 1][0] == '-'))
+        throw io::InputError(io::input_message("command line", "--set",
+                                               "no section.key=value after it",
+                                               "--set section.key=value"));
     po::variables_map vm;
     try {
       po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
@@ -63,7 +86,8 @@ int run_program(const Program& program, int argc, char** argv) {
                 << desc << "\n";
       if (!program.sample_runs.empty())
         std::cout << "Sample runs:\n" << program.sample_runs << "\n";
-      std::cout << "Exit codes: 0 success, 2 bad input, 3 numerical failure.\n";
+      std::cout << "Exit codes: 0 success, 2 bad input, 3 numerical failure, 4 an output could "
+                   "not be written.\n";
       return io::kExitOk;
     }
     if (vm.count("help-scene")) {
@@ -86,14 +110,13 @@ int run_program(const Program& program, int argc, char** argv) {
     if (!opts.quiet && program.echo) echo_parameters(program.name, opts, params);
     return program.body(opts, params, vm);
   } catch (const io::InputError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", program.name.c_str(), e.what());
-    return io::kExitInputError;
+    return report(program, "error", e.what(), io::kExitInputError);
   } catch (const io::NumericalError& e) {
-    std::fprintf(stderr, "%s: numerical failure: %s\n", program.name.c_str(), e.what());
-    return io::kExitNumericalError;
+    return report(program, "numerical failure", e.what(), io::kExitNumericalError);
+  } catch (const io::OutputError& e) {
+    return report(program, "output error", e.what(), io::kExitOutputError);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: internal error: %s\n", program.name.c_str(), e.what());
-    return 1;
+    return report(program, "internal error", e.what(), 1);
   }
 }
 

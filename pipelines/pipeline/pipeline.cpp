@@ -512,6 +512,7 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
                                (logs / (res.name + ".log")).string() + ")";
       if (res.exit_code == io::kExitInputError) throw io::InputError(what);
       if (res.exit_code == io::kExitNumericalError) throw io::NumericalError(what);
+      if (res.exit_code == io::kExitOutputError) throw io::OutputError(what);
       throw std::runtime_error(what + ", exit code " + std::to_string(res.exit_code));
     }
   }

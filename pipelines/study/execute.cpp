@@ -198,6 +198,8 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
         status = "failed", kind = "input", error = e.what();
       } catch (const io::NumericalError& e) {
         status = "failed", kind = "numerical", error = e.what();
+      } catch (const io::OutputError&) {
+        throw;  // a full disk fails every later run too: the study ends here, with exit 4
       } catch (const std::exception& e) {
         status = "failed", kind = "internal", error = e.what();
       }

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/unknown_key.hpp"
 
 namespace cermet::study {
 
@@ -47,17 +48,7 @@ Axis parse_axis(const std::string& option, const std::string& text,
   if (eq == std::string::npos || key.empty() || key.find('.') == std::string::npos)
     throw io::InputError(io::input_message(option, text, "expected section.key=value1,value2,...",
                                            "e.g. interface.strength_ratio=0.5,1.0,2.5"));
-  if (!schema.find(key)) {
-    // Like an unknown key in a scene: name the section's keys, so that the fix is one look away.
-    const std::string section = key.substr(0, key.find('.'));
-    std::string known;
-    for (const auto& [k, spec] : schema.specs())
-      if (k.compare(0, section.size() + 1, section + ".") == 0)
-        known += (known.empty() ? "" : ", ") + k;
-    throw io::InputError(io::input_message(option, key, "unknown scene key",
-                                           known.empty() ? "no section [" + section + "] is known"
-                                                         : "keys of [" + section + "]: " + known));
-  }
+  if (!schema.find(key)) io::throw_unknown_key(schema, key, option, "unknown scene key");
   if (key == "structure.seed")
     throw io::InputError(io::input_message(option, key,
                                            "seeds are varied by --seeds or --seed-list",

@@ -90,3 +90,40 @@ TEST(Parameters, ResolvedIniReproducesValues) {
   const auto q = Parameters::parse(schema(), p.to_ini(), "again.ini");
   EXPECT_EQ(p.canonical({}), q.canonical({}));
 }
+
+TEST(Parameters, AMisspelledKeyOrSectionGetsTheNearestSuggested) {
+  // One letter swapped: edit distance 2, within the third of the word a typo may change.
+  EXPECT_NE(error_of("[specimen]\nwidht_um = 3\n").find("did you mean specimen.width_um?"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimn]\nwidth_um = 3\n").find("did you mean [specimen]?"),
+            std::string::npos);
+  // Nothing near: no suggestion, rather than a wrong one.
+  EXPECT_EQ(error_of("[specimen]\ncolour = 3\n").find("did you mean"), std::string::npos);
+}
+
+TEST(Parameters, AByteOrderMarkIsNotPartOfLineOne) {
+  const auto p =
+      Parameters::parse(schema(), "\xEF\xBB\xBF[specimen]\nwidth_um = 24\n", "s.ini", {});
+  EXPECT_DOUBLE_EQ(p.real("specimen.width_um"), 24.0);
+}
+
+TEST(Parameters, SubnormalsAreNumbersAndOverflowIsOutOfRange) {
+  // 4.9e-324 is the smallest subnormal double: strtod flags ERANGE but returns it exactly.
+  const auto p = Parameters::parse(schema(), "[specimen]\nwidth_um = 4.9e-324\n", "s.ini", {});
+  EXPECT_EQ(p.real("specimen.width_um"), 4.9e-324);
+  const std::string big = error_of("[specimen]\nwidth_um = 1e999\n");
+  EXPECT_NE(big.find("1e999 is out of range"), std::string::npos) << big;
+  const std::string huge_int = error_of("[structure]\nseed = 99999999999999999999\n");
+  EXPECT_NE(huge_int.find("is out of range"), std::string::npos) << huge_int;
+}
+
+TEST(Messages, ControlBytesAreEscapedAndLongPartsElided) {
+  using cermet::io::printable;
+  EXPECT_EQ(printable("a\nb\tc\x1b[0m\x7f", 100), "a\\nb\\tc\\x1B[0m\\x7F");
+  EXPECT_EQ(printable("\xC2\xB5m \xFF", 100), "\xC2\xB5m \\xFF");  // µm kept, a stray byte escaped
+  const std::string e = error_of("[specimen]\nwidth_um = " + std::string(1 << 20, '7') + "x\n");
+  // The whole message stays a short line; the start (the value) and the end (what is wrong) stay.
+  EXPECT_LT(e.size(), cermet::io::kMaxMessageBytes) << e.size();
+  EXPECT_NE(e.find("is not a number"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}

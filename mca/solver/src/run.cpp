@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/io/progress.hpp"
 #include "cermet/mca/snapshot_writer.hpp"
 #include "cermet/mixture/pair_strength.hpp"
@@ -25,6 +27,7 @@ void write_breaks_csv(const Solver& s, const std::filesystem::path& file) {
                   e.x_m * 1e6, e.y_m * 1e6, e.sigma_Pa / 1e6, e.tau_Pa / 1e6);
     out << buf;
   }
+  io::check_written(out, file);
 }
 
 nlohmann::json ledger_json(const EnergyLedger& e) {
@@ -70,7 +73,8 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
     snaps = std::make_unique<SnapshotWriter>(out.file("snapshots.h5"));
     snaps->write(solver, "initial");
   }
-  std::ofstream series(out.file("series.csv"));
+  const std::filesystem::path series_file = out.file("series.csv");
+  std::ofstream series(series_file);
   series << "time_us,step,kinetic_J_per_m,elastic_J_per_m,plastic_J_per_m,fracture_J_per_m,"
             "damping_J_per_m,friction_J_per_m,external_work_J_per_m,balance_residual_J_per_m,"
             "broken_binder,"
@@ -91,6 +95,9 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
       series << buf;
     }
     series << "\n";
+    // A full disk shows as a failed stream as soon as a buffer cannot be written: stop then, not
+    // after the whole run.
+    if (!series) throw io::OutputError(io::output_message(series_file, "the file"));
   };
   write_row(scenario.observe(solver));
 
@@ -145,8 +152,9 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   if (snaps) {
     snaps->write(solver, "final");
     scenario.on_snapshot(solver, "final", out);
-    snaps->write_xdmf(out.file("snapshots.xdmf"));
+    snaps->finish(out.file("snapshots.xdmf"));
   }
+  io::check_written(series, series_file);
   series.close();
   write_breaks_csv(solver, out.file("breaks.csv"));
   scenario.write_outputs(solver, out);

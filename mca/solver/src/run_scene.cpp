@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cermet/io/keyed_input.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
 #include "cermet/mca/parameters.hpp"
@@ -35,7 +36,8 @@ PreparedMap prepare_phase_map(const io::Parameters& p) {
     if (p.has("import.image") && !p.text("import.image").empty())
       p.fail("import.image", "is set together with mca.phase_map (two structures for one run)",
              "one of mca.phase_map and import.image");
-    out.map = mixture::read_phase_map_hdf5(cfg.phase_map);
+    out.map = io::read_for_key(p, "mca.phase_map",
+                               [&] { return mixture::read_phase_map_hdf5(cfg.phase_map); });
     out.info = {{"source", cfg.phase_map.string()}, {"generator", out.map.generator}};
   } else {
     // A packed structure, or the micrograph of import.image (structure/scene_structure.hpp).

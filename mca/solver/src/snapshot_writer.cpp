@@ -1,35 +1,15 @@
 #include "cermet/mca/snapshot_writer.hpp"
 
-#include <hdf5.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "cermet/io/output_file.hpp"
 #include "cermet/mixture/stress_measures.hpp"
 
 namespace cermet::mca {
 
-namespace {
-void write_1d(hid_t group, const char* name, hid_t type, const void* data, std::size_t n,
-              int components = 1) {
-  const hsize_t dims[2] = {hsize_t(n), hsize_t(components)};
-  const hid_t space = H5Screate_simple(components > 1 ? 2 : 1, dims, nullptr);
-  const hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (n > 0) H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Dclose(set);
-  H5Sclose(space);
-}
-}  // namespace
-
-SnapshotWriter::SnapshotWriter(std::filesystem::path h5) : h5_(std::move(h5)) {
-  file_ = H5Fcreate(h5_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw std::runtime_error("HDF5: cannot create " + h5_.string());
-}
-
-SnapshotWriter::~SnapshotWriter() {
-  if (file_ >= 0) H5Fclose(hid_t(file_));
-}
+SnapshotWriter::SnapshotWriter(std::filesystem::path h5) : h5_(std::move(h5)), file_(h5_) {}
 
 void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   const Model& m = solver.model();
@@ -37,7 +17,15 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   const std::size_t n = a.size();
   char name[64];
   std::snprintf(name, sizeof name, "snapshot_%04d", int(entries_.size()));
-  const hid_t g = H5Gcreate2(hid_t(file_), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  file_.create_group(name);
+  const std::string g = std::string(name) + "/";
+  // One point set of n automata with `components` values each.
+  const auto write_points = [&](const char* field, const auto& values, std::size_t count,
+                                std::uint64_t components = 1) {
+    std::vector<std::uint64_t> dims = {count};
+    if (components > 1) dims.push_back(components);
+    file_.write(g + field, values, dims);
+  };
   std::vector<double> xyz(3 * n), vel(3 * n), stress(9 * n), s_int(n), s_mean(n);
   for (std::size_t i = 0; i < n; ++i) {
     xyz[3 * i] = a.ref_x[i] + a.ux[i];
@@ -52,26 +40,21 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
     s_int[i] = mixture::stress_intensity(s);
     s_mean[i] = mixture::mean_stress(s);
   }
-  write_1d(g, "position_m", H5T_NATIVE_DOUBLE, xyz.data(), n, 3);
-  write_1d(g, "velocity_m_per_s", H5T_NATIVE_DOUBLE, vel.data(), n, 3);
-  write_1d(g, "stress_Pa", H5T_NATIVE_DOUBLE, stress.data(), n, 9);
-  write_1d(g, "stress_intensity_Pa", H5T_NATIVE_DOUBLE, s_int.data(), n);
-  write_1d(g, "mean_stress_Pa", H5T_NATIVE_DOUBLE, s_mean.data(), n);
-  write_1d(g, "plastic_strain", H5T_NATIVE_DOUBLE, a.eq_plastic_strain.data(), n);
-  write_1d(g, "rotation_rad", H5T_NATIVE_DOUBLE, a.theta.data(), n);
-  write_1d(g, "tic_fraction", H5T_NATIVE_FLOAT, a.tic_fraction.data(), n);
-  write_1d(g, "material", H5T_NATIVE_UINT16, a.material.data(), n);
-  write_1d(g, "phase", H5T_NATIVE_UINT8, a.phase.data(), n);
-  write_1d(g, "particle_id", H5T_NATIVE_INT32, a.particle.data(), n);
-  write_1d(g, "broken_bonds", H5T_NATIVE_UINT16, a.broken_bonds.data(), n);
-  write_1d(g, "id", H5T_NATIVE_UINT32,
-           std::vector<std::uint32_t>([&] {
-             std::vector<std::uint32_t> ids(n);
-             for (std::size_t i = 0; i < n; ++i) ids[i] = std::uint32_t(i);
-             return ids;
-           }())
-               .data(),
-           n);
+  write_points("position_m", xyz, n, 3);
+  write_points("velocity_m_per_s", vel, n, 3);
+  write_points("stress_Pa", stress, n, 9);
+  write_points("stress_intensity_Pa", s_int, n);
+  write_points("mean_stress_Pa", s_mean, n);
+  write_points("plastic_strain", a.eq_plastic_strain, n);
+  write_points("rotation_rad", a.theta, n);
+  write_points("tic_fraction", a.tic_fraction, n);
+  write_points("material", a.material, n);
+  write_points("phase", a.phase, n);
+  write_points("particle_id", a.particle, n);
+  write_points("broken_bonds", a.broken_bonds, n);
+  std::vector<std::uint32_t> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = std::uint32_t(i);
+  write_points("id", ids, n);
   // Crack pattern: where the broken bonds were, in the current configuration (midpoint of the
   // two automata), with the pair type.
   const auto& p = m.pairs;
@@ -86,17 +69,16 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
     crack_type.push_back(p.type[k]);
   }
   const std::size_t nc = crack_type.size();
-  write_1d(g, "crack_position_m", H5T_NATIVE_DOUBLE, crack_xyz.data(), nc, 3);
-  write_1d(g, "crack_pair_type", H5T_NATIVE_UINT8, crack_type.data(), nc);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(g, "time_s", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  const double t = solver.time_s();
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &t);
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Gclose(g);
-  H5Fflush(hid_t(file_), H5F_SCOPE_LOCAL);
+  write_points("crack_position_m", crack_xyz, nc, 3);
+  write_points("crack_pair_type", crack_type, nc);
+  file_.attribute(name, "time_s", solver.time_s());
+  file_.flush();
   entries_.push_back({name, label, solver.time_s(), n, nc});
+}
+
+void SnapshotWriter::finish(const std::filesystem::path& xdmf) {
+  file_.close();
+  write_xdmf(xdmf);
 }
 
 void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
@@ -154,6 +136,7 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
         << "/crack_pair_type</DataItem>\n    </Attribute>\n   </Grid>\n";
   }
   out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  io::check_written(out, xdmf);
 }
 
 }  // namespace cermet::mca

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 
 namespace cermet::io {
 
@@ -415,7 +416,7 @@ int draw_scale_bar(Canvas& canvas, int right_x, int top_y, double px_per_um, dou
 
 void write_png(const Canvas& canvas, const std::filesystem::path& file) {
   std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(file.c_str(), "wb"), &std::fclose);
-  if (!fp) throw std::runtime_error("PNG: cannot create " + file.string());
+  if (!fp) throw OutputError(output_message(file, "the picture"));
   // Grey pictures stay 8-bit grey: a third of the size, and what grey-scale readers expect.
   const bool grey = canvas.is_grey();
   const int channels = grey ? 1 : 3;
@@ -430,7 +431,7 @@ void write_png(const Canvas& canvas, const std::filesystem::path& file) {
   // end (the row buffer and the file exist before).
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("PNG: cannot write " + file.string());
+    throw OutputError(output_message(file, "the picture"));
   }
   png_init_io(png, fp.get());
   png_set_IHDR(png, info, png_uint_32(canvas.width()), png_uint_32(canvas.height()), 8,
@@ -452,6 +453,9 @@ void write_png(const Canvas& canvas, const std::filesystem::path& file) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  // The last block is still in stdio's buffer: a full disk shows only when it is flushed.
+  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get()))
+    throw OutputError(output_message(file, "the picture"));
 }
 
 Canvas read_png(const std::filesystem::path& file) {

@@ -1,26 +1,19 @@
 #include "cermet/io/parameters.hpp"
 
 #include "cermet/io/input_file.hpp"
+#include "cermet/io/unknown_key.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
 
 namespace cermet::io {
-
-std::string input_message(const std::string& file, const std::string& key, const std::string& what,
-                          const std::string& accepted) {
-  std::string msg = file.empty() ? std::string("input") : file;
-  if (!key.empty()) msg += ": " + key;
-  msg += ": " + what;
-  if (!accepted.empty()) msg += " (accepted: " + accepted + ")";
-  return msg;
-}
 
 namespace {
 
@@ -67,12 +60,55 @@ std::string range_text(const ParameterSpec& s) {
   return r;
 }
 
+/// The whole of `text` is a finite number. Subnormal values (4.9e-324) are numbers: strtod flags
+/// their underflow with ERANGE but returns them (or 0) exactly as written.
 bool parse_double(const std::string& text, double& out) {
   if (text.empty()) return false;
   char* end = nullptr;
   errno = 0;
   out = std::strtod(text.c_str(), &end);
-  return errno == 0 && end == text.c_str() + text.size() && std::isfinite(out);
+  const bool underflow = errno == ERANGE && std::abs(out) <= std::numeric_limits<double>::min();
+  return (errno == 0 || underflow) && end == text.c_str() + text.size() && std::isfinite(out);
+}
+
+/// The whole of `text` is written as a number, although it may not fit a double or a long
+/// (1e999, 99999999999999999999): such a value is out of range rather than not a number.
+bool looks_numeric(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && !std::isnan(v);
+}
+
+/// Levenshtein distance (insertions, deletions, substitutions), for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The candidate nearest to `word`, if it is near enough to be a typo of it (at most a third of
+/// the word's letters wrong, at least 2 allowed); empty otherwise.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  // Words far longer than any key are not typos (and would cost a long distance computation).
+  if (word.size() > 200) return {};
+  const std::size_t allowed = std::max<std::size_t>(2, word.size() / 3);
+  std::string best;
+  std::size_t best_d = allowed + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
 }
 
 bool parse_long(const std::string& text, long& out) {
@@ -111,6 +147,33 @@ std::vector<double> parse_real_list(const std::string& text) {
     out.push_back(v);
   }
   return out;
+}
+
+void throw_unknown_key(const ParameterSchema& schema, const std::string& key,
+                       const std::string& origin, const std::string& what) {
+  const std::string sec = key.substr(0, key.find('.'));
+  std::string known, all_sections;
+  std::vector<std::string> keys, sections;
+  for (const auto& [k, s] : schema.specs()) {
+    keys.push_back(k);
+    const std::string ks = k.substr(0, k.find('.'));
+    if (sections.empty() || sections.back() != ks) {
+      sections.push_back(ks);
+      all_sections += (all_sections.empty() ? "" : ", ") + ks;
+    }
+    if (k.compare(0, sec.size() + 1, sec + ".") == 0) known += (known.empty() ? "" : ", ") + k;
+  }
+  if (known.empty()) {
+    const std::string near = nearest(sec, sections);
+    throw InputError(input_message(
+        origin, key,
+        "unknown section [" + sec + "]" + (near.empty() ? "" : "; did you mean [" + near + "]?"),
+        "sections: " + all_sections));
+  }
+  const std::string near = nearest(key, keys);
+  throw InputError(input_message(origin, key,
+                                 what + (near.empty() ? "" : "; did you mean " + near + "?"),
+                                 "keys of [" + sec + "]: " + known));
 }
 
 // ---------------------------------------------------------------------------- ParameterSchema --
@@ -253,16 +316,7 @@ std::string ParameterSchema::describe() const {
 void Parameters::set(const std::string& key, const std::string& text, const std::string& origin,
                      const std::filesystem::path& base_dir) {
   const ParameterSpec* spec = schema_.find(key);
-  if (!spec) {
-    // Name the section's known keys, so that a typo is one look away from its fix.
-    const std::string sec = key.substr(0, key.find('.'));
-    std::string known;
-    for (const auto& [k, s] : schema_.specs())
-      if (k.compare(0, sec.size() + 1, sec + ".") == 0) known += (known.empty() ? "" : ", ") + k;
-    throw InputError(input_message(
-        origin, key, "unknown key",
-        known.empty() ? "no section [" + sec + "] is known" : "keys of [" + sec + "]: " + known));
-  }
+  if (!spec) throw_unknown_key(schema_, key, origin);
   values_[key] = Value{text, origin, base_dir};
 }
 
@@ -273,7 +327,9 @@ Parameters Parameters::parse(const ParameterSchema& schema, const std::string& i
   const std::filesystem::path base =
       origin.empty() ? std::filesystem::current_path()
                      : std::filesystem::absolute(std::filesystem::path(origin)).parent_path();
-  std::istringstream in(ini_text);
+  // A UTF-8 byte-order mark (what some editors put first) is not part of line 1.
+  const bool bom = ini_text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  std::istringstream in(bom ? ini_text.substr(3) : ini_text);
   std::string line, section;
   int line_no = 0;
   std::map<std::string, int> seen;
@@ -333,13 +389,18 @@ void Parameters::validate_all() const {
     switch (s.kind) {
       case ValueKind::Real: {
         double x = 0;
-        if (!parse_double(v.text, x)) bad("'" + v.text + "' is not a number");
+        if (!parse_double(v.text, x))
+          bad(looks_numeric(v.text) ? v.text + " is out of range"
+                                    : "'" + v.text + "' is not a number");
         if (!in_range(s, x)) bad(v.text + " is out of range");
         break;
       }
       case ValueKind::Integer: {
         long x = 0;
-        if (!parse_long(v.text, x)) bad("'" + v.text + "' is not an integer");
+        if (!parse_long(v.text, x))
+          bad(looks_numeric(v.text) && v.text.find_first_of(".eE") == std::string::npos
+                  ? v.text + " is out of range"
+                  : "'" + v.text + "' is not an integer");
         if (!in_range(s, static_cast<double>(x))) bad(v.text + " is out of range");
         break;
       }

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 
 namespace cermet::io {
 
@@ -71,7 +72,7 @@ void StagedOutput::commit(const nlohmann::json& summary) {
   {
     std::ofstream out(staging_ / "summary.json");
     out << summary.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + (staging_ / "summary.json").string());
+    check_written(out, staging_ / "summary.json");
   }
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(staging_))
@@ -92,7 +93,13 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   {
     std::ofstream out(tmp);
     out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    try {
+      check_written(out, tmp);
+    } catch (const OutputError&) {
+      std::error_code ec;
+      fs::remove(tmp, ec);  // no half-written temp file left behind
+      throw;
+    }
   }
   fs::rename(tmp, path);
 }

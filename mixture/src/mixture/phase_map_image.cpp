@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "cermet/io/errors.hpp"
 #include "cermet/mixture/nearest_particle.hpp"
@@ -26,6 +27,15 @@ struct GreyImage {
 
 [[noreturn]] void bad_image(const std::string& file, const std::string& what) {
   throw io::InputError(io::input_message(file, "import.image", what, kImageFormats));
+}
+
+/// The image's size from its header, before any pixel is allocated (64-bit product: a PNG header
+/// may say 10^6 x 10^6).
+void check_pixel_count(const std::string& file, std::uint64_t width, std::uint64_t height) {
+  if (width * height > kMaxMapPixels)
+    bad_image(file, "image of " + std::to_string(width) + " x " + std::to_string(height) +
+                        " pixels is over the limit of " + std::to_string(kMaxMapPixels) +
+                        " pixels");
 }
 
 /// Rec. 601 luma, the usual grey of a colour image.
@@ -70,7 +80,7 @@ GreyImage read_netpbm(std::istream& in, const std::string& file) {
   img.width = int(netpbm_number(in, file, "width", 1, 1 << 16));
   img.height = int(netpbm_number(in, file, "height", 1, 1 << 16));
   const long maxval = netpbm_number(in, file, "maxval", 1, 65535);
-  if (double(img.width) * img.height > 2e8) bad_image(file, "image too large (over 2e8 pixels)");
+  check_pixel_count(file, std::uint64_t(img.width), std::uint64_t(img.height));
   const int channels = colour ? 3 : 1;
   const std::size_t samples = std::size_t(img.width) * img.height * channels;
   std::vector<double> v(samples);
@@ -101,10 +111,15 @@ GreyImage read_png(const std::string& file) {
     bad_image(file, std::string("unreadable PNG: ") + image.message);
   // Grey output: libpng converts colour to grey and removes any alpha channel itself.
   image.format = PNG_FORMAT_GRAY;
+  // PNG dimensions go up to 2^31 - 1 each; PNG_IMAGE_SIZE is 32-bit arithmetic and wraps.
+  if (std::uint64_t(image.width) * image.height > kMaxMapPixels) {
+    png_image_free(&image);
+    check_pixel_count(file, image.width, image.height);
+  }
   GreyImage img;
   img.width = int(image.width);
   img.height = int(image.height);
-  img.grey.resize(PNG_IMAGE_SIZE(image));
+  img.grey.resize(std::size_t(image.width) * image.height);  // one byte a grey pixel
   if (!png_image_finish_read(&image, nullptr, img.grey.data(), 0, nullptr)) {
     const std::string msg = image.message;
     png_image_free(&image);
@@ -115,6 +130,12 @@ GreyImage read_png(const std::string& file) {
 
 GreyImage read_grey_image(const std::filesystem::path& path) {
   const std::string file = path.string();
+  // A device or pipe would be read forever (/dev/zero), a directory as an empty image.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) bad_image(file, "does not exist");
+  if (!std::filesystem::is_regular_file(st))
+    bad_image(file, "is not a regular file (a directory, device or pipe)");
   std::ifstream in(path, std::ios::binary);
   if (!in) bad_image(file, "cannot read the image");
   unsigned char sig[8] = {};

@@ -1,6 +1,7 @@
 #pragma once
 // Phase map files: HDF5 (the contract in docs/theory/file-contract.md §4), PNG pictures in the
 // paper's style, and import from segmented grey-scale micrographs (PGM/PPM, PNG).
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -9,11 +10,18 @@
 
 namespace cermet::mixture {
 
+/// The largest map any reader accepts, checked from the file's header or dataspace before
+/// anything is allocated: 2e8 pixels are 2.6 GB as a PhaseMap (13 bytes a pixel) and far more than
+/// the scenes in data/scenes need.
+inline constexpr std::uint64_t kMaxMapPixels = 200'000'000;
+
 /// Datasets phase (uint8), tic_fraction, nano_fraction (float32), particle_id (int32), each of
 /// shape (ny, nx), row 0 at y = 0; attributes pixel_size_m, width_m, height_m, seed,
 /// row_order = "bottom_to_top", generator (JSON text of the generator parameters).
 void write_phase_map_hdf5(const PhaseMap& map, const std::filesystem::path& file);
-/// Throws io::InputError for a missing file, dataset or attribute, or inconsistent shapes.
+/// Throws io::OutputError if the file cannot be written (a full disk, no permission).
+/// Throws io::InputError for a missing file, dataset or attribute, inconsistent shapes or a map of
+/// more than kMaxMapPixels pixels.
 PhaseMap read_phase_map_hdf5(const std::filesystem::path& file);
 
 /// Picture in the paper's style (Figs. 2–4): binder light grey, TiC black, secondary TiC dark

@@ -1,29 +1,30 @@
 #pragma once
 // Snapshots of the automata as HDF5 + XDMF (Polyvertex grids in a temporal collection) that
 // ParaView opens (after Cabana's HDF5ParticleOutput). One HDF5 file holds every snapshot as a
-// group; the XDMF file, written at the end, lists them with their times.
+// group; the XDMF file, written at the end, lists them with their times. Every write is checked
+// (cermet/io/hdf5_file.hpp): a full disk ends the run with io::OutputError.
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "cermet/io/hdf5_file.hpp"
 #include "cermet/mca/solver.hpp"
 
 namespace cermet::mca {
 
 class SnapshotWriter {
  public:
-  /// `h5` is created (truncated); `xdmf_name` is the file name the XDMF will reference it by.
+  /// `h5` is created (truncated). Throws io::OutputError if it cannot be.
   explicit SnapshotWriter(std::filesystem::path h5);
-  ~SnapshotWriter();
   SnapshotWriter(const SnapshotWriter&) = delete;
   SnapshotWriter& operator=(const SnapshotWriter&) = delete;
 
   /// Writes positions, velocity, stress tensor, σ_int, σ_mean, plastic strain, c, material, phase,
   /// particle id and broken-bond count of every automaton, plus the contact points of broken
-  /// bonds (the crack pattern) as a second point set.
+  /// bonds (the crack pattern) as a second point set, and flushes the file.
   void write(const Solver& solver, const std::string& label);
-  /// Writes the XDMF index next to the HDF5 file.
-  void write_xdmf(const std::filesystem::path& xdmf) const;
+  /// Closes the HDF5 file (checked) and writes the XDMF index `xdmf` that lists its snapshots.
+  void finish(const std::filesystem::path& xdmf);
   int count() const { return int(entries_.size()); }
 
  private:
@@ -32,8 +33,9 @@ class SnapshotWriter {
     double time_s;
     std::size_t automata, cracks;
   };
+  void write_xdmf(const std::filesystem::path& xdmf) const;
   std::filesystem::path h5_;
-  long file_ = -1;
+  io::h5::Writer file_;
   std::vector<Entry> entries_;
 };
 
