@@ -25,7 +25,8 @@ struct Job {
 
 struct JobResult {
   std::string name;
-  int exit_code = 0;  ///< 0 ok, 2 input error, 3 numerical trouble, other: crash (-signal)
+  int exit_code =
+      0;  ///< 0 ok, 2 input error, 3 numerical trouble, 4 output error, other: crash (-signal)
   double wall_s = 0;
   std::string last_error_line;  ///< the last line of the log that names an error
 };
@@ -33,6 +34,10 @@ struct JobResult {
 /// Runs `jobs` with at most `parallel` at a time, in list order as their dependencies allow.
 /// After the first failure no new job starts (the running ones finish). `on_event` gets one
 /// line per start and finish. Returns the results of the jobs that ran.
+/// SIGINT or SIGTERM while the jobs run is forwarded to every running child; once they are
+/// reaped the process ends by that signal (no new job starts). Each child is started with
+/// PR_SET_PDEATHSIG = SIGTERM: it dies with the calling thread's process even when that is
+/// killed by SIGKILL. Call it from the main thread (the death signal follows the spawning thread).
 std::vector<JobResult> run_jobs(std::vector<Job> jobs, int parallel,
                                 const std::function<void(const std::string&)>& on_event);
 
