@@ -154,6 +154,8 @@ StagePlan Driver::plan_mixture() {
   };
   p.inputs = params_.canonical({"materials.", "nano.", "interface."}) +
              material_text("materials.binder") + material_text("materials.ceramic");
+  // Parsed now too, while planning: a malformed material file leaves nothing in --out.
+  (void)mixture::read_material_law(params_);
   p.in_process_outputs = {"."};
   p.finish = [this](const StageStore& store) {
     const mixture::MaterialLaw law = mixture::read_material_law(params_);

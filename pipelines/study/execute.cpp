@@ -11,7 +11,9 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/progress.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/parameters.hpp"
 #include "cermet/mca/run_scene.hpp"
+#include "cermet/mixture/material_law.hpp"
 #include "study/table.hpp"
 
 namespace cermet::study {
@@ -151,6 +153,13 @@ std::string short_results(const json& summary) {
 std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::path& out_dir,
                                const ExecuteOptions& opt, const MpiSession& mpi) {
   const fs::path runs_dir = out_dir / "runs";
+  // The files and settings every run reads (material files, the solver's keys) are checked for
+  // every run before anything is created: an input error common to the runs is the study's exit 2
+  // with nothing written, not a table of failed runs. Every rank checks the same plan alike.
+  for (const auto& run : plan) {
+    (void)mixture::read_material_law(run.params);
+    (void)mca::read_mca_parameters(run.params);
+  }
   // Rank 0 prepares the folder alone; the others wait for its word (a failure ends every rank).
   int ok = 1;
   std::string prepare_error;
