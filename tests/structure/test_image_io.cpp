@@ -148,6 +148,47 @@ TEST(ImageImport, MalformedImagesAreInputErrors) {
   EXPECT_THROW(import_grey_image(f, 0.1e-6, {}), cermet::io::InputError);
 }
 
+namespace {
+/// A PNG file claiming width x height 8-bit grey pixels: signature, IHDR, an empty IDAT and IEND
+/// (libpng reads the header up to the first IDAT). What a forged header looks like.
+std::string png_header(std::uint32_t width, std::uint32_t height) {
+  const auto be32 = [](std::uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  const auto chunk = [&](const std::string& type, const std::string& data) {
+    // CRC-32 of the chunk type and data (the polynomial of the PNG specification).
+    std::uint32_t crc = 0xFFFFFFFFu;
+    for (const unsigned char b : type + data) {
+      crc ^= b;
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return be32(std::uint32_t(data.size())) + type + data + be32(~crc);
+  };
+  return std::string("\x89PNG\r\n\x1a\n", 8) +
+         chunk("IHDR", be32(width) + be32(height) + std::string("\x08\x00\x00\x00\x00", 5)) +
+         chunk("IDAT", "") + chunk("IEND", "");
+}
+}  // namespace
+
+TEST(ImageImport, AnOversizedImageIsRefusedFromItsHeader) {
+  // 20000^2 (4e8 pixels) and 10^6^2 (1e12, whose 32-bit size wraps): refused with the limit
+  // before any pixel buffer exists; before, the first allocated 400 MB and the second ~3.5 GB.
+  for (const std::uint32_t side : {20000u, 1000000u}) {
+    const fs::path f = temp("huge_" + std::to_string(side) + ".png");
+    std::ofstream(f, std::ios::binary) << png_header(side, side);
+    try {
+      import_grey_image(f, 0.1e-6, {});
+      ADD_FAILURE() << side << ": accepted";
+    } catch (const cermet::io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("pixels is over the limit of 200000000"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // A device is not read (it was, forever, for /dev/zero).
+  EXPECT_THROW(import_grey_image("/dev/zero", 0.1e-6, {}), cermet::io::InputError);
+}
+
 TEST(GreyMapping, ParsesAndRejects) {
   const GreyLevelMapping m = parse_grey_mapping("0:tic, 128:transition,220:binder", "t");
   ASSERT_EQ(m.levels.size(), 3u);
