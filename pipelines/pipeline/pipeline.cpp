@@ -534,22 +534,27 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
 }
 
 json Driver::run() {
-  // An input error found while planning leaves no trace: a folder this run created and left
-  // empty is removed again (an earlier run's folder is never touched).
+  // An input error leaves no trace of this run when it made the folder: planning errors leave
+  // it empty, and an error a stage's program finds (a structure that cannot be generated) leaves
+  // only stage folders of this run, which is all the folder holds. An earlier run's folder is
+  // never removed; its stage folders stay for reuse.
   const bool created_out = !fs::exists(out_);
   try {
     return run_stages();
   } catch (const io::InputError&) {
     std::error_code ec;
-    if (created_out && fs::is_empty(out_, ec) && !ec) fs::remove(out_, ec);
+    if (created_out) fs::remove_all(out_, ec);
     throw;
   }
 }
 
 json Driver::run_stages() {
   const auto start = Clock::now();
-  fs::create_directories(out_);
   std::error_code ec;
+  fs::create_directories(out_, ec);
+  if (ec || !fs::is_directory(out_))
+    throw io::InputError(io::input_message(out_.string(), "--out",
+                                           "cannot create the output folder", "a writable folder"));
   fs::remove(out_ / "summary.json", ec);  // a failed run must not leave an earlier summary
   const auto& order = stage_order();
   for (std::size_t s = 0; s < order.size(); ++s) {

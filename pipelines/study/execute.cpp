@@ -1,5 +1,6 @@
 #include "study/execute.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -161,6 +162,7 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
     (void)mca::read_mca_parameters(run.params);
   }
   // Rank 0 prepares the folder alone; the others wait for its word (a failure ends every rank).
+  const bool created_out = !fs::exists(out_dir);
   int ok = 1;
   std::string prepare_error;
   if (mpi.rank() == 0) {
@@ -246,6 +248,20 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
   std::sort(all.begin(), all.end(), [](const json& a, const json& b) {
     return a["index"].get<std::size_t>() < b["index"].get<std::size_t>();
   });
+  // Every run refused its inputs (an image or map that does not exist, a structure that cannot be
+  // generated): the study's input is bad, not its results. Exit 2 with the first run's message
+  // and nothing written, rather than tables and plots of failures.
+  const bool all_input_errors =
+      !all.empty() && std::all_of(all.begin(), all.end(), [](const json& r) {
+        return r.value("error_kind", "") == "input";
+      });
+  if (all_input_errors) {
+    std::error_code ec;
+    for (const auto& run : plan) fs::remove_all(runs_dir / run.dir_name, ec);
+    if (fs::is_empty(runs_dir, ec)) fs::remove(runs_dir, ec);
+    if (created_out && fs::is_empty(out_dir, ec)) fs::remove(out_dir, ec);
+    throw io::InputError(all.front().value("error", std::string("every run refused its inputs")));
+  }
   return all;
 }
 

@@ -241,7 +241,10 @@ def programs():
         Program("cermet-mca", tiny, caps=mca_caps, map_key="mca.phase_map",
                 image_key="import.image"),
         Program("cermet-fe", (DATA / "scenes" / "fe_rve.ini").read_text(), map_key="fe.phase_map",
-                caps=["fe.load_steps=2", "rve.elastic_stiffness=false", "fe.output_fields=false"]),
+                # The RVE problem on its 16 x 16 default map: a valid run takes 2 s; a mutated
+                # scene may otherwise select the full bending problem (minutes).
+                caps=["fe.problem=rve", "fe.load_steps=2", "rve.elastic_stiffness=false",
+                      "fe.output_fields=false"]),
         Program("cermet-pipeline", tiny,
                 caps=mca_caps + ["pipeline.stages=mixture,structure", "pipeline.rve=false",
                                  "pipeline.multiscale=false"]),
