@@ -27,8 +27,10 @@ void declare_fe_parameters(io::ParameterSchema& s) {
          "RVE only: a second map (e.g. wide interfaces) whose hardening slope is compared", true);
   s.choice("fe.homogeneous_phase", "binder", {"binder", "ceramic"},
            "Phase of the homogeneous map used when no phase map is given");
-  s.real("fe.homogeneous_pixel_um", 1.0, 0.0, 1e3, "um",
-         "Pixel size of the homogeneous map (must divide the specimen size)", true);
+  // At least 1 nm: the interface-gradient stencil spans its derivative length in pixels, and a
+  // 1e-12 um pixel made it a vector of more than max_size() elements (an internal error).
+  s.real("fe.homogeneous_pixel_um", 1.0, 0.001, 1e3, "um",
+         "Pixel size of the homogeneous map (must divide the specimen size)");
   s.integer("fe.refinement", 0, -4, 4,
             "Cell edge = pixel * 2^(-refinement): 0 one cell per pixel, 1 four, -1 a cell per "
             "2x2 pixels");

@@ -346,7 +346,9 @@ def run_case(case, prog, bin_dir, work, timeout, index):
     except subprocess.TimeoutExpired as e:
         rc, err = "timeout", e.stderr or b""
     took = time.monotonic() - t0
-    problems = check(prog.name, rc, err, out, d / "tmp")
+    # A case that names its own --out (even a strange one: "--out --frobnicate" is a folder
+    # named so) has its summary elsewhere: only the exit code and the messages are checked.
+    problems = check(prog.name, rc, err, None if "--out" in case.args else out, d / "tmp")
     if not problems:
         shutil.rmtree(d, ignore_errors=True)
     return rc, problems, took, cmd
@@ -371,9 +373,9 @@ def check(program, rc, err, out, tmp):
         if any(b < 0x20 and b != 0x09 for b in ln) or b"\x7f" in ln:
             problems.append("control bytes on stderr")
             break
-    if rc == 2 and out.exists() and any(out.iterdir()):
+    if rc == 2 and out is not None and out.exists() and any(out.iterdir()):
         problems.append("exit 2 left files in --out: %s" % sorted(p.name for p in out.iterdir())[:5])
-    if rc == 0:
+    if rc == 0 and out is not None:
         try:
             json.loads((out / "summary.json").read_text())
         except Exception as e:  # noqa: BLE001 - any failure to read it is the finding
