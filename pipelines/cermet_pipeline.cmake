@@ -6,6 +6,7 @@ add_library(cermet_compare STATIC
   ${CMAKE_CURRENT_LIST_DIR}/compare/table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/curves.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compare/plastic_zone.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/comparison.cpp)
 target_include_directories(cermet_compare PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(cermet_compare PUBLIC cermet_mixture PRIVATE cermet_warnings)
@@ -22,8 +23,6 @@ if(TARGET cermet_fe_light AND TARGET cermet-fe)
   target_include_directories(cermet_pipeline PUBLIC ${CMAKE_CURRENT_LIST_DIR})
   target_link_libraries(cermet_pipeline PUBLIC cermet_compare cermet_mca cermet_structure
                         cermet_fe_light cermet_study cermet_io PRIVATE cermet_warnings)
-  target_compile_definitions(cermet_pipeline PRIVATE
-                             CERMET_REPORT_SCRIPTS_DIR="${CMAKE_CURRENT_LIST_DIR}/report")
   cermet_add_executable(cermet-pipeline SOURCES ${CMAKE_CURRENT_LIST_DIR}/cermet_pipeline.cpp
                         LIBS cermet_pipeline cermet_cli)
   add_dependencies(cermet-pipeline cermet-structure cermet-mca cermet-fe)

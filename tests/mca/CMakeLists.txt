@@ -8,6 +8,19 @@ cermet_add_gtest(test_mca_physics
   # OpenMP waits would fight over the two cores (measured 149 s instead of 9 s when loaded).
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
+# Load programs: program text, holds, load-hold-unload and bending unload, step loads.
+cermet_add_gtest(test_mca_load_programs
+  SOURCES test_load_programs.cpp
+  LIBS cermet_mca
+  LABELS unit mca
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The time step's stability limit and the scenes the solver refuses.
+cermet_add_gtest(test_mca_stability
+  SOURCES test_stability.cpp
+  LIBS cermet_mca
+  LABELS unit mca)
+
 cermet_add_gtest(test_mca_wavefront
   SOURCES test_wavefront.cpp
   LIBS cermet_mca
@@ -28,3 +41,10 @@ cermet_add_gtest(test_mca_pictures
   LABELS unit mca)
 # The kernel-layout test reads the solver's private run detection.
 target_include_directories(test_mca_physics PRIVATE ${PROJECT_SOURCE_DIR}/mca/solver/src)
+
+# The lattice in the outputs: the summary's lattice block and the snapshots' reference positions.
+cermet_add_gtest(test_mca_lattice
+  SOURCES test_lattice_outputs.cpp
+  LIBS cermet_mca cermet::hdf5
+  LABELS mca cli)
+add_dependencies(test_mca_lattice cermet-mca)

@@ -9,7 +9,9 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/output_file.hpp"
 #include "cermet/io/progress.hpp"
+#include "cermet/mca/lattice_report.hpp"
 #include "cermet/mca/snapshot_writer.hpp"
+#include "cermet/mca/stability.hpp"
 #include "cermet/mixture/pair_strength.hpp"
 
 namespace cermet::mca {
@@ -54,6 +56,8 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   // After the setup (which may set the initial motion), before the solver (which takes dt and
   // the initial energy from the masses): docs/theory/mass-scaling.md.
   const MassScalingReport mass_scaling = apply_mass_scaling(model, config.mass_scaling);
+  // With the masses the solver will use: an input error before anything runs or is written.
+  check_time_step_safety(model, settings.time_step_safety, config.time_step_safety_origin);
   Solver solver(model, settings);
   scenario.start(solver);
 
@@ -188,6 +192,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
         {"columns", model.lattice.columns},
         {"plane", scene::to_string(model.plane)},
         {"bytes_per_automaton", double(model.memory_bytes()) / double(model.automaton_count())}}},
+      {"lattice", lattice_report(model)},
       {"time_step_s", dt},
       {"steps", solver.step_count()},
       {"simulated_time_us", solver.time_s() * 1e6},

@@ -27,6 +27,13 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
     file_.write(g + field, values, dims);
   };
   std::vector<double> xyz(3 * n), vel(3 * n), stress(9 * n), s_int(n), s_mean(n);
+  // The lattice site of each automaton (its reference position) beside the current one, so that a
+  // field can be compared with a continuum one without rebuilding the lattice.
+  std::vector<double> ref_xyz(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    ref_xyz[3 * i] = a.ref_x[i];
+    ref_xyz[3 * i + 1] = a.ref_y[i];
+  }
   for (std::size_t i = 0; i < n; ++i) {
     xyz[3 * i] = a.ref_x[i] + a.ux[i];
     xyz[3 * i + 1] = a.ref_y[i] + a.uy[i];
@@ -41,6 +48,7 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
     s_mean[i] = mixture::mean_stress(s);
   }
   write_points("position_m", xyz, n, 3);
+  write_points("reference_position_m", ref_xyz, n, 3);
   write_points("velocity_m_per_s", vel, n, 3);
   write_points("stress_Pa", stress, n, 9);
   write_points("stress_intensity_Pa", s_int, n);
@@ -105,6 +113,8 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
         << "    <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"" << e.automata
         << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/" << e.group
         << "/position_m</DataItem>\n    </Geometry>\n";
+    attribute(e, "reference_position_m", "Vector", 3, "Float", 8);
+    attribute(e, "id", "Scalar", 1, "UInt", 4);
     attribute(e, "velocity_m_per_s", "Vector", 3, "Float", 8);
     attribute(e, "stress_Pa", "Tensor", 9, "Float", 8);
     attribute(e, "stress_intensity_Pa", "Scalar", 1, "Float", 8);
