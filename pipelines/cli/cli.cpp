@@ -70,9 +70,8 @@ int run_program(const Program& program, int argc, char** argv) {
     // say so, instead of what boost makes of it ("too many positional options").
     for (int k = 1; k < argc; ++k)
       if (std::strcmp(argv[k], "--set") == 0 && (k + 1 == argc || argv[k + 1][0] == '-'))
-        throw io::InputError(io::input_message("command line", "--set",
-                                               "no section.key=value after it",
-                                               "--set section.key=value"));
+        throw io::InputError(io::input_message(
+            "command line", "--set", "no section.key=value after it", "--set section.key=value"));
     po::variables_map vm;
     try {
       po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
