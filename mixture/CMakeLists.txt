@@ -1,12 +1,16 @@
 # mixture/ — the base every other module stands on:
-#   cermet_io:      scene parameters, errors and exit codes, staged outputs, progress, summaries,
-#                   and the raster canvas (text, legends, scale bar, PNG) every picture is drawn on;
+#   cermet_io:      scene parameters, errors and exit codes, checked input and output files (text
+#                   and the one HDF5 layer), staged outputs, progress, summaries, and the raster
+#                   canvas (text, legends, scale bar, PNG) every picture is drawn on;
 #   cermet_mixture: material records, mixing laws, transition profiles, pair strength, the J2
 #                   return map, the phase map with its HDF5/PNG/image I/O, and the interface-
 #                   gradient operator both solvers and their comparison use.
 add_library(cermet_io
   src/io/build_info.cpp
+  src/io/errors.cpp
   src/io/input_file.cpp
+  src/io/output_file.cpp
+  src/io/hdf5_file.cpp
   src/io/canvas.cpp
   src/io/install_paths.cpp
   src/io/parameters.cpp
@@ -15,7 +19,8 @@ add_library(cermet_io
   src/io/summary.cpp)
 target_include_directories(cermet_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(cermet_io PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG cermet_warnings)
+target_link_libraries(cermet_io PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE cermet::hdf5 PNG::PNG cermet_warnings)
 set_target_properties(cermet_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
 
 # Provenance (build_info.cpp): the commit is read at every build (cermet_git_commit.h changes only

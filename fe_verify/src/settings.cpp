@@ -6,6 +6,7 @@
 
 #include "cermet/fe/fe_run.hpp"
 #include "cermet/io/errors.hpp"
+#include "cermet/io/keyed_input.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 
 namespace cermet::fe {
@@ -27,8 +28,10 @@ void declare_fe_parameters(io::ParameterSchema& s) {
          "RVE only: a second map (e.g. wide interfaces) whose hardening slope is compared", true);
   s.choice("fe.homogeneous_phase", "binder", {"binder", "ceramic"},
            "Phase of the homogeneous map used when no phase map is given");
-  s.real("fe.homogeneous_pixel_um", 1.0, 0.0, 1e3, "um",
-         "Pixel size of the homogeneous map (must divide the specimen size)", true);
+  // At least 1 nm: the interface-gradient stencil spans its derivative length in pixels, and a
+  // 1e-12 um pixel made it a vector of more than max_size() elements (an internal error).
+  s.real("fe.homogeneous_pixel_um", 1.0, 0.001, 1e3, "um",
+         "Pixel size of the homogeneous map (must divide the specimen size)");
   s.integer("fe.refinement", 0, -4, 4,
             "Cell edge = pixel * 2^(-refinement): 0 one cell per pixel, 1 four, -1 a cell per "
             "2x2 pixels");
@@ -198,7 +201,8 @@ mixture::PhaseMap load_phase_map(const Settings& s,
                                  const io::Parameters& params, const std::string& key) {
   using mixture::PhaseMap;
   if (file) {
-    PhaseMap map = mixture::read_phase_map_hdf5(*file);
+    PhaseMap map =
+        io::read_for_key(params, key, [&] { return mixture::read_phase_map_hdf5(*file); });
     map.validate(file->string());
     if (s.problem == Problem::Bending) {
       const double tol = 0.5 * map.pixel_size_m;

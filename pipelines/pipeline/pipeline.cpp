@@ -154,6 +154,8 @@ StagePlan Driver::plan_mixture() {
   };
   p.inputs = params_.canonical({"materials.", "nano.", "interface."}) +
              material_text("materials.binder") + material_text("materials.ceramic");
+  // Parsed now too, while planning: a malformed material file leaves nothing in --out.
+  (void)mixture::read_material_law(params_);
   p.in_process_outputs = {"."};
   p.finish = [this](const StageStore& store) {
     const mixture::MaterialLaw law = mixture::read_material_law(params_);
@@ -537,6 +539,7 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
                                (logs / (res.name + ".log")).string() + ")";
       if (res.exit_code == io::kExitInputError) throw io::InputError(what);
       if (res.exit_code == io::kExitNumericalError) throw io::NumericalError(what);
+      if (res.exit_code == io::kExitOutputError) throw io::OutputError(what);
       throw std::runtime_error(what + ", exit code " + std::to_string(res.exit_code));
     }
   }
@@ -556,22 +559,27 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
 }
 
 json Driver::run() {
-  // An input error found while planning leaves no trace: a folder this run created and left
-  // empty is removed again (an earlier run's folder is never touched).
+  // An input error leaves no trace of this run when it made the folder: planning errors leave
+  // it empty, and an error a stage's program finds (a structure that cannot be generated) leaves
+  // only stage folders of this run, which is all the folder holds. An earlier run's folder is
+  // never removed; its stage folders stay for reuse.
   const bool created_out = !fs::exists(out_);
   try {
     return run_stages();
   } catch (const io::InputError&) {
     std::error_code ec;
-    if (created_out && fs::is_empty(out_, ec) && !ec) fs::remove(out_, ec);
+    if (created_out) fs::remove_all(out_, ec);
     throw;
   }
 }
 
 json Driver::run_stages() {
   const auto start = Clock::now();
-  fs::create_directories(out_);
   std::error_code ec;
+  fs::create_directories(out_, ec);
+  if (ec || !fs::is_directory(out_))
+    throw io::InputError(io::input_message(out_.string(), "--out",
+                                           "cannot create the output folder", "a writable folder"));
   fs::remove(out_ / "summary.json", ec);  // a failed run must not leave an earlier summary
   const auto& order = stage_order();
   for (std::size_t s = 0; s < order.size(); ++s) {

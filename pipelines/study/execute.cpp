@@ -1,5 +1,6 @@
 #include "study/execute.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,9 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/progress.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/parameters.hpp"
 #include "cermet/mca/run_scene.hpp"
+#include "cermet/mixture/material_law.hpp"
 #include "study/table.hpp"
 
 namespace cermet::study {
@@ -151,7 +154,15 @@ std::string short_results(const json& summary) {
 std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::path& out_dir,
                                const ExecuteOptions& opt, const MpiSession& mpi) {
   const fs::path runs_dir = out_dir / "runs";
+  // The files and settings every run reads (material files, the solver's keys) are checked for
+  // every run before anything is created: an input error common to the runs is the study's exit 2
+  // with nothing written, not a table of failed runs. Every rank checks the same plan alike.
+  for (const auto& run : plan) {
+    (void)mixture::read_material_law(run.params);
+    (void)mca::read_mca_parameters(run.params);
+  }
   // Rank 0 prepares the folder alone; the others wait for its word (a failure ends every rank).
+  const bool created_out = !fs::exists(out_dir);
   int ok = 1;
   std::string prepare_error;
   if (mpi.rank() == 0) {
@@ -198,6 +209,8 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
         status = "failed", kind = "input", error = e.what();
       } catch (const io::NumericalError& e) {
         status = "failed", kind = "numerical", error = e.what();
+      } catch (const io::OutputError&) {
+        throw;  // a full disk fails every later run too: the study ends here, with exit 4
       } catch (const std::exception& e) {
         status = "failed", kind = "internal", error = e.what();
       }
@@ -235,6 +248,20 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
   std::sort(all.begin(), all.end(), [](const json& a, const json& b) {
     return a["index"].get<std::size_t>() < b["index"].get<std::size_t>();
   });
+  // Every run refused its inputs (an image or map that does not exist, a structure that cannot be
+  // generated): the study's input is bad, not its results. Exit 2 with the first run's message
+  // and nothing written, rather than tables and plots of failures.
+  const bool all_input_errors =
+      !all.empty() && std::all_of(all.begin(), all.end(), [](const json& r) {
+        return r.value("error_kind", "") == "input";
+      });
+  if (all_input_errors) {
+    std::error_code ec;
+    for (const auto& run : plan) fs::remove_all(runs_dir / run.dir_name, ec);
+    if (fs::is_empty(runs_dir, ec)) fs::remove(runs_dir, ec);
+    if (created_out && fs::is_empty(out_dir, ec)) fs::remove(out_dir, ec);
+    throw io::InputError(all.front().value("error", std::string("every run refused its inputs")));
+  }
   return all;
 }
 
