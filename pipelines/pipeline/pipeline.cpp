@@ -349,7 +349,7 @@ StagePlan Driver::plan_fe() {
 StagePlan Driver::plan_compare() {
   StagePlan p;
   p.inputs = params_.canonical(
-      {"compare.", "pipeline.", "specimen.", "bending.", "mca.automaton", "rve."});
+      {"compare.", "pipeline.", "specimen.", "bending.", "mca.automaton", "rve.", "effects."});
   p.in_process_outputs = {"."};
   p.finish = [this](const StageStore& store) {
     const fs::path mca = stage_dir("mca"), fe = stage_dir("fe");
@@ -375,8 +375,10 @@ StagePlan Driver::plan_compare() {
                                            s.value("pearson", NAN), ">=", tol.min_correlation,
                                            "the two maps put the highs and lows in the "
                                            "same places"));
+      // The plastic zones are compared where the scene is elastic-plastic (an elastic run has
+      // none in either solver, and nothing to compare).
       const auto& plastic = bending[k]["plastic"];
-      if (plastic.is_object()) {
+      if (plastic.is_object() && params_.boolean("effects.plasticity")) {
         const auto iou = plastic["compared_region"]["intersection_over_union"];
         checks.push_back(compare::make_check(
             "plastic zone intersection over union, MCA vs FE, " + k,
