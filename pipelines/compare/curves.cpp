@@ -28,14 +28,22 @@ LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
   return f;
 }
 
-LinearFit bending_stiffness(const Table& curve, double angle_min_deg, double angle_max_deg) {
-  const auto& angle = curve.column("bending_angle_deg");
-  const auto& deflection = curve.column("deflection_um");
-  const auto& force = curve.column("force_N_per_m");
+namespace {
+/// Broken bonds of every pair type per row (0 where the solver breaks none: the FE's curve).
+std::vector<double> broken_bonds(const Table& curve) {
   std::vector<double> broken(curve.rows(), 0.0);
   for (const char* c : {"broken_binder", "broken_tic", "broken_interface", "broken_transition"})
     if (curve.has(c))
       for (std::size_t k = 0; k < curve.rows(); ++k) broken[k] += curve.column(c)[k];
+  return broken;
+}
+}  // namespace
+
+LinearFit bending_stiffness(const Table& curve, double angle_min_deg, double angle_max_deg) {
+  const auto& angle = curve.column("bending_angle_deg");
+  const auto& deflection = curve.column("deflection_um");
+  const auto& force = curve.column("force_N_per_m");
+  const std::vector<double> broken = broken_bonds(curve);
   std::vector<bool> use(curve.rows(), false);
   for (std::size_t k = 0; k < curve.rows(); ++k) {
     if (broken[k] > 0) break;  // the first break ends the initial branch
@@ -99,10 +107,7 @@ CurveDifference compare_curves(const Curve& a, const Curve& b, double x_min, dou
 Curve force_angle_curve(const Table& curve) {
   const auto& angle = curve.column("bending_angle_deg");
   const auto& force = curve.column("force_N_per_m");
-  std::vector<double> broken(curve.rows(), 0.0);
-  for (const char* c : {"broken_binder", "broken_tic", "broken_interface", "broken_transition"})
-    if (curve.has(c))
-      for (std::size_t k = 0; k < curve.rows(); ++k) broken[k] += curve.column(c)[k];
+  const std::vector<double> broken = broken_bonds(curve);
   Curve c;
   for (std::size_t k = 0; k < curve.rows(); ++k) {
     if (broken[k] > 0) break;

@@ -102,20 +102,24 @@ class Figures:
         return self.embed_file(path, alt)
 
 
+def comparison_grid(d):
+    """The comparison grid of a fields.csv: shape, x, y, the not-compared mask and the extent."""
+    shape = (int(d["j"].max()) + 1, int(d["i"].max()) + 1)
+    x = d["x_um"].reshape(shape)
+    y = d["y_um"].reshape(shape)
+    masked = d["compared"].reshape(shape) == 0
+    extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
+    return shape, x, y, masked, extent
+
+
 def stress_maps(figs, kind, fields_csv, l_um):
     """MCA and FE σ_int on one colour scale from 0 (σ_int is never negative), then MCA − FE inside
     the compared region on its own symmetric scale."""
     d = read_csv(fields_csv)
-    nx = int(d["i"].max()) + 1
-    ny = int(d["j"].max()) + 1
-    shape = (ny, nx)
-    x = d["x_um"].reshape(shape)
-    y = d["y_um"].reshape(shape)
+    shape, x, y, masked, extent = comparison_grid(d)
     mca = d["mca_MPa"].reshape(shape)
     fe = d["fe_MPa"].reshape(shape)
     diff = d["difference_MPa"].reshape(shape)
-    masked = d["compared"].reshape(shape) == 0
-    extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
     # The scale spans what is compared (the load points' contact peaks outside the contour would
     # leave the rest of the map in the bottom colours); higher values show in the top colour.
     inside = ~masked if np.any(~masked) else np.ones_like(masked)
@@ -151,16 +155,10 @@ def plastic_maps(figs, kind, fields_csv, plastic, l_um):
     d = read_csv(fields_csv)
     if "mca_eq_plastic_strain" not in d or "fe_eq_plastic_strain" not in d:
         return ""
-    nx = int(d["i"].max()) + 1
-    ny = int(d["j"].max()) + 1
-    shape = (ny, nx)
-    x = d["x_um"].reshape(shape)
-    y = d["y_um"].reshape(shape)
+    shape, x, y, masked, extent = comparison_grid(d)
     mca = d["mca_eq_plastic_strain"].reshape(shape)
     fe = d["fe_eq_plastic_strain"].reshape(shape)
-    masked = d["compared"].reshape(shape) == 0
     threshold = get(plastic, "compared_region", "threshold_eq_plastic_strain", default=2e-4)
-    extent = [x.min() - 0.5 * (x[0, 1] - x[0, 0]), x.max() + 0.5 * (x[0, 1] - x[0, 0]), 0, y.max() + 0.5 * (y[1, 0] - y[0, 0])]
     inside = ~masked if np.any(~masked) else np.ones_like(masked)
     vmax = float(np.nanmax([np.nanmax(mca[inside]), np.nanmax(fe[inside])]))
     vmax = vmax if vmax > 0 else 1e-3
