@@ -14,6 +14,27 @@
 namespace cermet::mca::test_support {
 
 /// A scene from INI text against cermet-mca's full schema (file name "test.ini" in messages).
+/// A 12 × 6 µm NiCr bar in uniaxial tension (plane stress, d = 0.3 µm, no fracture, grips
+/// ramped over 20 ns to 1 m/s), ending inside [uniaxial] so that a test appends its own keys
+/// (program, max_strain): the bar of the load–unload and dissipation tests.
+inline constexpr const char* kBinderBarScene = R"(
+[scene]
+kind = uniaxial
+[specimen]
+width_um = 12
+height_um = 6
+plane = plane_stress
+[mca]
+material = binder
+automaton_size_um = 0.3
+[effects]
+fracture = false
+[uniaxial]
+velocity_m_per_s = 1.0
+grip_width_um = 0.3
+ramp_time_ns = 20
+)";
+
 inline io::Parameters scene_from_ini(const std::string& ini) {
   io::ParameterSchema schema;
   declare_scene_parameters(schema);

@@ -39,24 +39,8 @@ double summed_plastic_work(const Model& m) {
 // with ε_p the residual (logarithmic) strain of the gauge section at zero force,
 // ε_p = ln(1 + ε_gauge) − σ/E — kinematics and the grip reaction, not the return map's state.
 TEST(Dissipation, BinderLoadUnloadReloadFollowsLinearHardening) {
-  SceneRun run(scene(R"(
-[scene]
-kind = uniaxial
-[specimen]
-width_um = 12
-height_um = 6
-plane = plane_stress
-[mca]
-material = binder
-automaton_size_um = 0.3
-[effects]
-fracture = false
-[uniaxial]
-velocity_m_per_s = 1.0
-grip_width_um = 0.3
-ramp_time_ns = 20
-program = 0.01, 0.0082, 0.016, 0.0142
-)"));
+  SceneRun run(scene(std::string(test_support::kBinderBarScene) +
+                     "program = 0.01, 0.0082, 0.016, 0.0142\n"));
   Solver& solver = *run.solver;
   const Model& m = *run.model;
   const mx::Material nicr = mx::read_material_law(scene("")).binder;

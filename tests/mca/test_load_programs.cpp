@@ -115,23 +115,7 @@ namespace {
 // ε is the gauge section's logarithmic strain ln(1 + ε_gauge): the lattice accumulates its
 // strain increments on the current length, and at 1 % the engineering strain would differ from
 // it by 5e-5, 0.6 % of ε_p.
-constexpr const char* kBar = R"(
-[scene]
-kind = uniaxial
-[specimen]
-width_um = 12
-height_um = 6
-plane = plane_stress
-[mca]
-material = binder
-automaton_size_um = 0.3
-[effects]
-fracture = false
-[uniaxial]
-velocity_m_per_s = 1.0
-grip_width_um = 0.3
-ramp_time_ns = 20
-)";
+constexpr const char* kBar = test_support::kBinderBarScene;
 
 TEST(LoadPrograms, BarLoadHoldUnloadFollowsLinearHardening) {
   SceneRun run(scene(std::string(kBar) + "program = 0.01, hold 100 ns, 0.0082\n"));
