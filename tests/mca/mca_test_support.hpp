@@ -1,5 +1,7 @@
 #pragma once
 // Small builders shared by the MCA tests: homogeneous blocks of one material.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -34,6 +36,19 @@ velocity_m_per_s = 1.0
 grip_width_um = 0.3
 ramp_time_ns = 20
 )";
+
+/// The largest |E(t) − E(0)| / E(0) of the total mechanical energy over `steps` steps, sampled
+/// every `every` steps: the stability measure of the time-step tests (a stable step keeps it
+/// bounded, an unstable one grows it exponentially).
+inline double max_relative_energy_drift(Solver& s, long steps, long every = 50) {
+  const double e0 = s.energy().total_mechanical();
+  double worst = 0;
+  for (long n = 0; n < steps; n += every) {
+    s.run_steps(every);
+    worst = std::max(worst, std::abs(s.update_energy().total_mechanical() - e0) / e0);
+  }
+  return worst;
+}
 
 inline io::Parameters scene_from_ini(const std::string& ini) {
   io::ParameterSchema schema;

@@ -348,13 +348,7 @@ double free_block_fluctuation(double k, bool scale, bool only_the_time_step, lon
     m.automata.omega[i] = v(rng) / 0.15e-6;
   }
   Solver s(m, st);
-  const double e0 = s.energy().total_mechanical();
-  double worst = 0;
-  for (long n = 0; n < steps; n += 50) {
-    s.run_steps(50);
-    worst = std::max(worst, std::abs(s.update_energy().total_mechanical() - e0) / e0);
-  }
-  return worst;
+  return test_support::max_relative_energy_drift(s, steps);
 }
 
 TEST(MassScaling, RotationalStabilityLimitOnKHoldsForScaledAutomata) {

@@ -44,13 +44,7 @@ double released_fluctuation(Model m, double k, long steps) {
     m.automata.omega[i] = v(rng) / half;  // contact-point speed of the same order
   }
   Solver s(m, st);
-  const double e0 = s.energy().total_mechanical();
-  double worst = 0;
-  for (long n = 0; n < steps; n += 50) {
-    s.run_steps(50);
-    worst = std::max(worst, std::abs(s.update_energy().total_mechanical() - e0) / e0);
-  }
-  return worst;
+  return test_support::max_relative_energy_drift(s, steps);
 }
 
 TEST(Stability, SpinLimitIsItsClosedFormForEveryPoissonRatioAndSize) {
