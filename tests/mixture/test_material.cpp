@@ -1,5 +1,6 @@
 // Material records: the shipped files, the response function Φ, and validation of bad values.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,13 +15,20 @@ namespace {
 const fs::path kData = CERMET_TEST_DATA_DIR;
 
 std::string error_of(const std::string& body) {
-  const fs::path f = fs::temp_directory_path() / "cermet_test_material.ini";
+  // One file per test and process: ctest runs the tests of this suite in parallel, and a shared
+  // name let one test read the record another was writing.
+  const fs::path f = fs::temp_directory_path() /
+                     ("cermet_test_material_" +
+                      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                      "_" + std::to_string(::getpid()) + ".ini");
   std::ofstream(f) << "[material]\n" << body;
   try {
     read_material(f);
   } catch (const cermet::io::InputError& e) {
+    fs::remove(f);
     return e.what();
   }
+  fs::remove(f);
   return "";
 }
 
