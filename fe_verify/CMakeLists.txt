@@ -7,6 +7,7 @@ add_library(cermet_fe_light STATIC
   src/material_point.cpp
   src/settings.cpp
   src/sampling.cpp
+  src/positivity_limiter.cpp
   src/synthetic_maps.cpp)
 target_include_directories(cermet_fe_light PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -489,7 +489,8 @@ nlohmann::json BendingProblem::run(const std::filesystem::path& dir) {
   j["beam_theory"] = beam_theory_check(field, F);
   j["beam_theory"] = nlohmann::json::parse(
       Utilities::MPI::broadcast(mpi_communicator_, j["beam_theory"].dump(), 0));
-  j["postprocess"] = postprocess(*this, field, dir, "");
+  j["postprocess"] =
+      postprocess(*this, field, dir, "", {"bending_angle_deg", curve_.back().angle_deg});
   timings_.postprocess_s += t.wall_time();
   if (!dir.empty()) j["fields"] = field.finish(dir, "bending");
 

@@ -3,16 +3,24 @@
 #include <deal.II/base/mpi_remote_point_evaluation.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_dgq.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_tools.h>
 #include <deal.II/matrix_free/fe_point_evaluation.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools_evaluate.h>
 
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/hdf5_file.hpp"
 #include "cermet/io/output_file.hpp"
 #include "cermet/mixture/interface_gradient.hpp"
+#include "cermet/mixture/stress_measures.hpp"
 #include "cermet/scene/interface_metric.hpp"
 
 namespace cermet::fe {
@@ -23,8 +31,8 @@ namespace {
 
 constexpr unsigned kFieldComponents = 5;  // σ_xx, σ_yy, σ_zz, σ_xy (tensor), ε̄_p
 
-/// σ_int, its gradient and the stress components for ParaView, from the DG stress field. Units
-/// in the names: MPa and MPa/um.
+/// σ_int, its gradient and the stress components for ParaView, from the nodal stress field. SI
+/// units, stated in the names (Pa, Pa/m), as in the MCA's snapshots (fe-output.md §1).
 class StressPostprocessor : public DataPostprocessor<2> {
  public:
   void evaluate_vector_field(const DataPostprocessorInputs::Vector<2>& in,
@@ -39,26 +47,26 @@ class StressPostprocessor : public DataPostprocessor<2> {
                    in.solution_gradients[p][2][d], kSqrt2 * in.solution_gradients[p][3][d]};
       complete_intensity(s, grad);
       auto& o = out[p];
-      for (int c = 0; c < 4; ++c) o[c] = v[c] * 1e-6;
-      o[4] = s.sigma_int_Pa * 1e-6;
-      o[5] = mean_stress(s.stress) * 1e-6;
-      o[6] = s.grad_sigma_int_Pa_per_m[0] * 1e-12;
-      o[7] = s.grad_sigma_int_Pa_per_m[1] * 1e-12;
+      for (int c = 0; c < 4; ++c) o[c] = v[c];
+      o[4] = s.sigma_int_Pa;
+      o[5] = mean_stress(s.stress);
+      o[6] = s.grad_sigma_int_Pa_per_m[0];
+      o[7] = s.grad_sigma_int_Pa_per_m[1];
       o[8] = std::hypot(o[6], o[7]);
       o[9] = v[4];
     }
   }
   std::vector<std::string> get_names() const override {
-    return {"sigma_xx_MPa",
-            "sigma_yy_MPa",
-            "sigma_zz_MPa",
-            "sigma_xy_MPa",
-            "sigma_int_MPa",
-            "sigma_mean_MPa",
-            "grad_sigma_int_MPa_per_um",
-            "grad_sigma_int_MPa_per_um",
-            "grad_sigma_int_norm_MPa_per_um",
-            "eq_plastic_strain"};
+    return {"stress_xx_Pa",
+            "stress_yy_Pa",
+            "stress_zz_Pa",
+            "stress_xy_Pa",
+            "stress_intensity_Pa",
+            "mean_stress_Pa",
+            "grad_stress_intensity_Pa_per_m",
+            "grad_stress_intensity_Pa_per_m",
+            "grad_stress_intensity_norm_Pa_per_m",
+            "plastic_strain"};
   }
   std::vector<DataComponentInterpretation::DataComponentInterpretation>
   get_data_component_interpretation() const override {
@@ -119,12 +127,22 @@ std::vector<FieldValue> evaluate_field(const Utilities::MPI::RemotePointEvaluati
   return unique;
 }
 
+/// The unit support points of a scalar element as (ξ, η) pairs.
+std::vector<std::array<double, 2>> unit_points(const FiniteElement<2>& fe) {
+  std::vector<std::array<double, 2>> p;
+  for (const auto& x : fe.get_unit_support_points()) p.push_back({x[0], x[1]});
+  return p;
+}
+
 }  // namespace
 
 StressField::StressField(const ElastoplasticProblem& problem)
     : problem_(problem),
       fe_(FE_DGQArbitraryNodes<2>(QGauss<1>(problem.settings().degree + 1)), kFieldComponents),
-      dof_handler_(problem.triangulation()) {
+      dof_handler_(problem.triangulation()),
+      limiter_(problem.settings().degree, unit_points(fe_.base_element(0))),
+      nodal_fe_(FE_Q<2>(problem.settings().degree), kFieldComponents),
+      nodal_dof_handler_(problem.triangulation()) {
   dof_handler_.distribute_dofs(fe_);
   IndexSet relevant;
   DoFTools::extract_locally_relevant_dofs(dof_handler_, relevant);
@@ -140,9 +158,30 @@ StressField::StressField(const ElastoplasticProblem& problem)
     AssertThrow(nodes[i].distance(qpoints[best]) < 1e-12, ExcInternalError());
     dof_to_point_[i] = best;
   }
+  nodal_dof_handler_.distribute_dofs(nodal_fe_);
+  IndexSet nodal_relevant;
+  DoFTools::extract_locally_relevant_dofs(nodal_dof_handler_, nodal_relevant);
+  nodal_field_.reinit(nodal_dof_handler_.locally_owned_dofs(), nodal_relevant,
+                      problem.mpi_communicator());
 }
 
-StressField::~StressField() { dof_handler_.clear(); }
+StressField::~StressField() {
+  nodal_dof_handler_.clear();
+  dof_handler_.clear();
+}
+
+void StressField::limit_plastic_strain(dealii::Vector<double>& local) const {
+  // ε̄_p ≥ 0 at every Gauss point, but the polynomial through them undershoots where a plastic
+  // front crosses the cell: limit it (fe-output.md §2).
+  std::vector<double> nodal(fe_.base_element(0).n_dofs_per_cell());
+  std::vector<unsigned> index(nodal.size());
+  for (unsigned i = 0; i < fe_.n_dofs_per_cell(); ++i) {
+    const auto [component, node] = fe_.system_to_component_index(i);
+    if (component == kFieldComponents - 1) nodal[node] = local(i), index[node] = i;
+  }
+  if (limiter_.limit(nodal) == 1.0) return;
+  for (unsigned node = 0; node < nodal.size(); ++node) local(index[node]) = nodal[node];
+}
 
 void StressField::update() {
   ElastoplasticProblem::Vector owned(dof_handler_.locally_owned_dofs(),
@@ -158,10 +197,58 @@ void StressField::update() {
                  : component == 3 ? p.stress[3] / kSqrt2
                                   : p.current.eq_plastic_strain;
     }
+    limit_plastic_strain(local);
     cell->set_dof_values(local, owned);
   }
   owned.compress(VectorOperation::insert);
   field_ = owned;
+  update_nodal_field();
+}
+
+void StressField::update_nodal_field() {
+  // Each node gets the mean of the DG values of the cells that share it: a convex combination, so
+  // the nodal ε̄_p is ≥ 0 as the limited DG field is (fe-output.md §3).
+  const auto& dg = fe_.base_element(0);
+  const auto& nodes = nodal_fe_.base_element(0).get_unit_support_points();
+  FullMatrix<double> dg_at_node(nodes.size(), dg.n_dofs_per_cell());
+  for (unsigned s = 0; s < nodes.size(); ++s)
+    for (unsigned i = 0; i < dg.n_dofs_per_cell(); ++i)
+      dg_at_node(s, i) = dg.shape_value(i, nodes[s]);
+  NodalVector sum(nodal_field_), count(nodal_field_);
+  sum = 0, count = 0;
+  dealii::Vector<double> local(fe_.n_dofs_per_cell());
+  std::vector<types::global_dof_index> nodal_dofs(nodal_fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    cell->get_dof_values(field_, local);
+    const typename DoFHandler<2>::active_cell_iterator nodal_cell(
+        &problem_.triangulation(), cell->level(), cell->index(), &nodal_dof_handler_);
+    nodal_cell->get_dof_indices(nodal_dofs);
+    for (unsigned j = 0; j < nodal_fe_.n_dofs_per_cell(); ++j) {
+      const auto [component, node] = nodal_fe_.system_to_component_index(j);
+      double v = 0;
+      for (unsigned i = 0; i < fe_.n_dofs_per_cell(); ++i) {
+        const auto [c, dg_node] = fe_.system_to_component_index(i);
+        if (c == component) v += dg_at_node(node, dg_node) * local(i);
+      }
+      sum(nodal_dofs[j]) += v;
+      count(nodal_dofs[j]) += 1;
+    }
+  }
+  sum.compress(VectorOperation::add);
+  count.compress(VectorOperation::add);
+  for (const auto i : nodal_field_.locally_owned_elements()) nodal_field_(i) = sum(i) / count(i);
+  // A limited polynomial evaluated at a node is ≥ 0 up to round-off (−1e-18 seen): clear that.
+  std::vector<types::global_dof_index> dofs(nodal_fe_.n_dofs_per_cell());
+  for (const auto& cell : nodal_dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    cell->get_dof_indices(dofs);
+    for (unsigned j = 0; j < dofs.size(); ++j)
+      if (nodal_fe_.system_to_component_index(j).first == kFieldComponents - 1 &&
+          nodal_field_.in_local_range(dofs[j]))
+        nodal_field_(dofs[j]) = std::max(0.0, nodal_field_(dofs[j]));
+  }
+  nodal_field_.update_ghost_values();
 }
 
 std::vector<FieldSample> StressField::sample(const std::vector<Point2>& points) const {
@@ -201,7 +288,7 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
                            std::vector<DataComponentInterpretation::DataComponentInterpretation>(
                                2, DataComponentInterpretation::component_is_part_of_vector));
   StressPostprocessor postprocessor;
-  data_out.add_data_vector(dof_handler_, field_, postprocessor);
+  data_out.add_data_vector(nodal_dof_handler_, nodal_field_, postprocessor);
 
   // Cell data: the material of the cell's first quadrature point and the MPI rank.
   const auto& tria = problem_.triangulation();
@@ -218,6 +305,9 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
   data_out.add_data_vector(c, "tic_fraction", DataOut<2>::type_cell_data);
   data_out.add_data_vector(rank, "mpi_rank", DataOut<2>::type_cell_data);
   data_out.build_patches(problem_.mapping(), problem_.settings().degree);
+  // The step's label (bending angle in degrees) as the VTU's TIME field data too.
+  DataOutBase::VtkFlags vtk_flags(time, step);
+  data_out.set_flags(vtk_flags);
 
   // deal.II checks its own writes (ExcIO and friends); a failure there is a file that cannot be
   // written (a full disk, no permission), reported as such in one line.
@@ -226,17 +316,13 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
         data_out.write_vtu_with_pvtu_record(dir.string() + "/", base, step, comm, 4, 0);
     pvd_records_.emplace_back(time, pvtu);
 
-    // HDF5 + XDMF; duplicate vertices are kept so that jumps at interfaces survive.
-    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(false, true));
-    data_out.write_filtered_data(filter);
+    // HDF5 + XDMF on shared nodes (fe-output.md §3), gathered over the ranks.
     const std::string h5 = base + "_" + Utilities::int_to_string(step, 4) + ".h5";
-    data_out.write_hdf5_parallel(filter, (dir / h5).string(), comm);
-    xdmf_entries_.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
+    const auto [nodes, cells] = write_nodal_hdf5(dir / h5);
+    nodal_steps_.push_back({h5, time, nodes, cells});
     files_.push_back(pvtu);
     files_.push_back(h5);
-
-    // The records list every step so far; write_xdmf_file needs the patches of a DataOut.
-    data_out.write_xdmf_file(xdmf_entries_, (dir / (base + ".xdmf")).string(), comm);
+    if (problem_.is_root()) write_nodal_xdmf(dir / (base + ".xdmf"));
     if (problem_.is_root()) {
       std::ofstream pvd(dir / (base + ".pvd"));
       DataOutBase::write_pvd_record(pvd, pvd_records_);
@@ -248,6 +334,174 @@ void StressField::write(const std::filesystem::path& dir, const std::string& bas
   } catch (const dealii::ExceptionBase&) {
     throw io::OutputError(io::output_message(dir / base, "the field files (VTU, HDF5, XDMF)"));
   }
+}
+
+namespace {
+
+/// One node of the nodal output as a rank sends it: global id (the node's component-0 DoF of the
+/// nodal field), position, displacement and the five nodal field values.
+struct NodeRecord {
+  types::global_dof_index id;
+  double x, y, ux, uy;
+  double value[kFieldComponents];
+  template <class Archive>
+  void serialize(Archive& archive, unsigned /*version*/) {
+    archive& id& x& y& ux& uy& value;
+  }
+};
+/// One linear sub-cell: its corner nodes (global ids) and the cell's data.
+struct CellRecord {
+  types::global_dof_index node[4];
+  float phase, tic_fraction, rank;
+  template <class Archive>
+  void serialize(Archive& archive, unsigned /*version*/) {
+    archive& node& phase& tic_fraction& rank;
+  }
+};
+
+}  // namespace
+
+std::pair<std::uint64_t, std::uint64_t> StressField::write_nodal_hdf5(
+    const std::filesystem::path& file) const {
+  const unsigned k = problem_.settings().degree;
+  const auto& q = nodal_fe_.base_element(0);
+  const auto& unit_nodes = q.get_unit_support_points();
+  const auto& u_fe = problem_.dof_handler().get_fe();
+  AssertThrow(u_fe.n_dofs_per_cell() == 2 * unit_nodes.size(), ExcInternalError());
+  // Lexicographic node (i, j) → the element's own (hierarchic) node number.
+  const std::vector<unsigned> lex = FETools::lexicographic_to_hierarchic_numbering<2>(k);
+  const auto u = problem_.total_displacement();
+
+  std::vector<NodeRecord> nodes;
+  std::vector<CellRecord> cells;
+  std::unordered_set<types::global_dof_index> seen;
+  std::vector<types::global_dof_index> dofs(nodal_fe_.n_dofs_per_cell());
+  std::vector<types::global_dof_index> u_dofs(u_fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> id(unit_nodes.size());
+  const auto& tria = problem_.triangulation();
+  for (const auto& cell : nodal_dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    cell->get_dof_indices(dofs);
+    const typename DoFHandler<2>::active_cell_iterator u_cell(&tria, cell->level(), cell->index(),
+                                                              &problem_.dof_handler());
+    u_cell->get_dof_indices(u_dofs);
+    for (unsigned s = 0; s < unit_nodes.size(); ++s) {
+      id[s] = dofs[nodal_fe_.component_to_system_index(0, s)];
+      if (!seen.insert(id[s]).second) continue;
+      const Point<2> x = problem_.mapping().transform_unit_to_real_cell(cell, unit_nodes[s]);
+      NodeRecord r{id[s],
+                   x[0],
+                   x[1],
+                   u[u_dofs[u_fe.component_to_system_index(0, s)]],
+                   u[u_dofs[u_fe.component_to_system_index(1, s)]],
+                   {}};
+      for (unsigned c = 0; c < kFieldComponents; ++c)
+        r.value[c] = nodal_field_(dofs[nodal_fe_.component_to_system_index(c, s)]);
+      nodes.push_back(r);
+    }
+    const auto data = problem_.point_data(cell);
+    for (unsigned j = 0; j < k; ++j)
+      for (unsigned i = 0; i < k; ++i) {
+        const auto at = [&](unsigned a, unsigned b) { return id[lex[a + (k + 1) * b]]; };
+        cells.push_back({{at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)},
+                         static_cast<float>(data[0]->phase),
+                         static_cast<float>(data[0]->tic_fraction),
+                         static_cast<float>(tria.locally_owned_subdomain())});
+      }
+  }
+  const MPI_Comm comm = problem_.mpi_communicator();
+  const auto all_nodes = Utilities::MPI::gather(comm, nodes, 0);
+  const auto all_cells = Utilities::MPI::gather(comm, cells, 0);
+  if (!problem_.is_root()) return {0, 0};
+
+  // Dense node numbers in the order of the global ids; a node two ranks share is written once.
+  std::map<types::global_dof_index, const NodeRecord*> by_id;
+  for (const auto& part : all_nodes)
+    for (const auto& r : part) by_id.emplace(r.id, &r);
+  std::unordered_map<types::global_dof_index, std::uint64_t> dense;
+  const std::size_t n = by_id.size();
+  std::vector<double> xyz(3 * n), displacement(3 * n), stress(9 * n), intensity(n), mean(n),
+      plastic(n);
+  std::size_t m = 0;
+  for (const auto& [global, r] : by_id) {
+    dense.emplace(global, m);
+    xyz[3 * m] = r->x, xyz[3 * m + 1] = r->y, xyz[3 * m + 2] = 0;
+    displacement[3 * m] = r->ux, displacement[3 * m + 1] = r->uy, displacement[3 * m + 2] = 0;
+    const mixture::PlaneStress3 sigma{r->value[0], r->value[1], r->value[3], r->value[2]};
+    const double t[9] = {sigma.xx, sigma.xy, 0, sigma.xy, sigma.yy, 0, 0, 0, sigma.zz};
+    std::copy(t, t + 9, stress.begin() + 9 * m);
+    intensity[m] = mixture::stress_intensity(sigma);
+    mean[m] = mixture::mean_stress(sigma);
+    plastic[m] = r->value[4];
+    ++m;
+  }
+  std::vector<std::uint64_t> connectivity;
+  std::vector<float> phase, tic, rank;
+  for (const auto& part : all_cells)
+    for (const auto& c : part) {
+      for (const auto node : c.node) connectivity.push_back(dense.at(node));
+      phase.push_back(c.phase), tic.push_back(c.tic_fraction), rank.push_back(c.rank);
+    }
+  const std::uint64_t n_cells = phase.size();
+  io::h5::Writer f(file);
+  f.write("nodes", xyz, {n, 3});
+  f.write("cells", connectivity, {n_cells, 4});
+  // The MCA snapshots' names and units (file-contract.md §4), so that one colour map fits both.
+  f.write("displacement_m", displacement, {n, 3});
+  f.write("stress_Pa", stress, {n, 9});
+  f.write("stress_intensity_Pa", intensity, {n});
+  f.write("mean_stress_Pa", mean, {n});
+  f.write("plastic_strain", plastic, {n});
+  f.write("phase", phase, {n_cells});
+  f.write("tic_fraction", tic, {n_cells});
+  f.write("mpi_rank", rank, {n_cells});
+  f.attribute("/", "source", std::string("cermet-fe"));
+  f.close();
+  return {n, n_cells};
+}
+
+void StressField::write_nodal_xdmf(const std::filesystem::path& xdmf) const {
+  std::ofstream out(xdmf);
+  out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"2.0\">\n <Domain>\n"
+      << "  <Information Name=\"time_axis\" Value=\"" << time_axis_ << "\"/>\n"
+      << "  <Grid Name=\"fe\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  char time[32];
+  for (const auto& e : nodal_steps_) {
+    const auto item = [&](const char* name, std::uint64_t rows, int columns, const char* type,
+                          int precision) {
+      out << "      <DataItem Dimensions=\"" << rows;
+      if (columns > 1) out << " " << columns;
+      out << "\" NumberType=\"" << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">"
+          << e.h5 << ":/" << name << "</DataItem>\n";
+    };
+    const auto attribute = [&](const char* name, const char* kind, const char* center, int columns,
+                               const char* type, int precision) {
+      out << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\""
+          << center << "\">\n";
+      item(name, std::string(center) == "Cell" ? e.cells : e.nodes, columns, type, precision);
+      out << "    </Attribute>\n";
+    };
+    std::snprintf(time, sizeof time, "%.9g", e.time);
+    out << "   <Grid Name=\"" << e.h5 << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << time << "\"/>\n"
+        << "    <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << e.cells << "\">\n";
+    item("cells", e.cells, 4, "UInt", 8);
+    out << "    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n";
+    item("nodes", e.nodes, 3, "Float", 8);
+    out << "    </Geometry>\n";
+    attribute("displacement_m", "Vector", "Node", 3, "Float", 8);
+    attribute("stress_Pa", "Tensor", "Node", 9, "Float", 8);
+    attribute("stress_intensity_Pa", "Scalar", "Node", 1, "Float", 8);
+    attribute("mean_stress_Pa", "Scalar", "Node", 1, "Float", 8);
+    attribute("plastic_strain", "Scalar", "Node", 1, "Float", 8);
+    attribute("phase", "Scalar", "Cell", 1, "Float", 4);
+    attribute("tic_fraction", "Scalar", "Cell", 1, "Float", 4);
+    attribute("mpi_rank", "Scalar", "Cell", 1, "Float", 4);
+    out << "   </Grid>\n";
+  }
+  out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  io::check_written(out, xdmf);
 }
 
 std::vector<std::string> StressField::finish(const std::filesystem::path& dir,
@@ -263,7 +517,8 @@ std::vector<std::string> StressField::finish(const std::filesystem::path& dir,
 // ----------------------------------------------------------------------------- postprocess ----
 
 nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressField& field,
-                           const std::filesystem::path& dir, const std::string& prefix) {
+                           const std::filesystem::path& dir, const std::string& prefix,
+                           const TimeLabel& time) {
   const Settings& s = problem.settings();
   const bool root = problem.is_root();
   const bool files = !dir.empty();
@@ -305,7 +560,7 @@ nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressFiel
     if (root) {
       if (files) {
         write_samples_csv(dir / (prefix + "grid.csv"), samples);
-        write_grid_hdf5(dir / (prefix + "grid.h5"), grid, samples);
+        write_grid_hdf5(dir / (prefix + "grid.h5"), grid, samples, time);
       }
       std::vector<double> sig, grad;
       for (const auto& x : samples)
@@ -314,7 +569,7 @@ nlohmann::json postprocess(const ElastoplasticProblem& problem, const StressFiel
           grad.push_back(std::hypot(x.grad_sigma_int_Pa_per_m[0], x.grad_sigma_int_Pa_per_m[1]) *
                          1e-12);
         }
-      out["grid"] = {{"output", {prefix + "grid.csv", prefix + "grid.h5"}},
+      out["grid"] = {{"output", {prefix + "grid.csv", prefix + "grid.h5", prefix + "grid.xdmf"}},
                      {"nx", grid.nx},
                      {"ny", grid.ny},
                      {"spacing_um", spacing * 1e6},

@@ -321,10 +321,11 @@ nlohmann::json RveProblem::run(const std::filesystem::path& dir, const std::stri
   j["discretisation"] = describe_discretisation();
   if (settings_.rve_elastic_stiffness) j["effective_stiffness"] = effective_stiffness();
   StressField field(*this);
+  field.set_time_axis("macro_strain_xx");
   j["uniaxial"] = uniaxial_curve(dir, prefix, field);
   Timer t;
   field.update();
-  j["postprocess"] = postprocess(*this, field, dir, prefix);
+  j["postprocess"] = postprocess(*this, field, dir, prefix, {"macro_strain_xx", macro_[0]});
   timings_.postprocess_s += t.wall_time();
   if (!dir.empty()) j["fields"] = field.finish(dir, prefix + "rve");
   j["newton"] = describe_newton();

@@ -164,36 +164,78 @@ void write_samples_csv(const std::filesystem::path& file, const std::vector<Fiel
 }
 
 void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& g,
-                     const std::vector<FieldSample>& samples) {
+                     const std::vector<FieldSample>& samples, const TimeLabel& time) {
   io::h5::Writer f(file);
   const std::size_t n = samples.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> names;
   const auto field = [&](const char* name, auto get) {
     std::vector<double> d(n);
     for (std::size_t k = 0; k < n; ++k) d[k] = samples[k].found ? get(samples[k]) : nan;
     f.write(name, d, {std::uint64_t(g.ny), std::uint64_t(g.nx)});
+    names.emplace_back(name);
   };
-  field("sigma_int_MPa", [](const FieldSample& s) { return s.sigma_int_Pa * 1e-6; });
-  field("dsigma_int_dx_MPa_per_um",
-        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[0] * 1e-12; });
-  field("dsigma_int_dy_MPa_per_um",
-        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[1] * 1e-12; });
-  field("sigma_xx_MPa", [](const FieldSample& s) { return s.stress[0] * 1e-6; });
-  field("sigma_yy_MPa", [](const FieldSample& s) { return s.stress[1] * 1e-6; });
-  field("sigma_zz_MPa", [](const FieldSample& s) { return s.stress[2] * 1e-6; });
-  field("sigma_xy_MPa", [](const FieldSample& s) { return s.stress[3] / kSqrt2 * 1e-6; });
-  field("sigma_mean_MPa", [](const FieldSample& s) { return mean_stress(s.stress) * 1e-6; });
-  field("eq_plastic_strain", [](const FieldSample& s) { return s.eq_plastic_strain; });
-  field("ux_um", [](const FieldSample& s) { return s.displacement_m[0] * 1e6; });
-  field("uy_um", [](const FieldSample& s) { return s.displacement_m[1] * 1e6; });
-  f.attribute("/", "origin_x_um", g.x0_m * 1e6);
-  f.attribute("/", "origin_y_um", g.y0_m * 1e6);
-  f.attribute("/", "spacing_um", g.spacing_m * 1e6);
+  // SI throughout, as the FE field files and the MCA's snapshots (docs/theory/file-contract.md).
+  field("stress_intensity_Pa", [](const FieldSample& s) { return s.sigma_int_Pa; });
+  field("dstress_intensity_dx_Pa_per_m",
+        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[0]; });
+  field("dstress_intensity_dy_Pa_per_m",
+        [](const FieldSample& s) { return s.grad_sigma_int_Pa_per_m[1]; });
+  field("stress_xx_Pa", [](const FieldSample& s) { return s.stress[0]; });
+  field("stress_yy_Pa", [](const FieldSample& s) { return s.stress[1]; });
+  field("stress_zz_Pa", [](const FieldSample& s) { return s.stress[2]; });
+  field("stress_xy_Pa", [](const FieldSample& s) { return s.stress[3] / kSqrt2; });
+  field("mean_stress_Pa", [](const FieldSample& s) { return mean_stress(s.stress); });
+  field("plastic_strain", [](const FieldSample& s) { return s.eq_plastic_strain; });
+  field("ux_m", [](const FieldSample& s) { return s.displacement_m[0]; });
+  field("uy_m", [](const FieldSample& s) { return s.displacement_m[1]; });
+  std::vector<double> x(std::size_t(g.nx)), y(std::size_t(g.ny));
+  for (int i = 0; i < g.nx; ++i) x[std::size_t(i)] = g.x0_m + (i + 0.5) * g.spacing_m;
+  for (int j = 0; j < g.ny; ++j) y[std::size_t(j)] = g.y0_m + (j + 0.5) * g.spacing_m;
+  f.write("x_m", x, {std::uint64_t(g.nx)});
+  f.write("y_m", y, {std::uint64_t(g.ny)});
+  f.attribute("/", "origin_x_m", g.x0_m);
+  f.attribute("/", "origin_y_m", g.y0_m);
+  f.attribute("/", "spacing_m", g.spacing_m);
   f.attribute("/", "layout",
-              std::string("(ny, nx), row 0 at y = origin_y_um; sample (i, j) at "
-                          "origin + (i + 0.5, j + 0.5) * spacing"));
+              std::string("(ny, nx), row 0 at y = origin_y_m; sample (j, i) at "
+                          "(x_m[i], y_m[j]) = origin + (i + 0.5, j + 0.5) * spacing"));
+  f.attribute("/", "time_axis", time.axis);
+  f.attribute("/", "time_value", time.value);
   f.attribute("/", "source", std::string("cermet-fe"));
   f.close();
+
+  // The XDMF: a co-rectilinear mesh one node thick whose nodes are the samples. XDMF orders the
+  // extents and the origin/spacing slowest first (z, y, x); ParaView's reader lays a
+  // 2DCoRectMesh in the y–z plane, hence the 3D mesh with one layer.
+  std::filesystem::path xdmf = file;
+  xdmf.replace_extension(".xdmf");
+  std::ofstream out(xdmf);
+  const std::string h5 = file.filename().string();
+  char buf[256];
+  out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"2.0\">\n <Domain>\n"
+      << "  <Information Name=\"time_axis\" Value=\"" << time.axis << "\"/>\n"
+      << "  <Grid Name=\"grid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+      << "   <Grid Name=\"samples\" GridType=\"Uniform\">\n";
+  std::snprintf(buf, sizeof buf, "%.9g", time.value);
+  out << "    <Time Value=\"" << buf << "\"/>\n"
+      << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 " << g.ny << " " << g.nx
+      << "\"/>\n    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n";
+  std::snprintf(buf, sizeof buf, "0 %.12g %.12g", g.y0_m + 0.5 * g.spacing_m,
+                g.x0_m + 0.5 * g.spacing_m);
+  out << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
+      << buf << "</DataItem>\n";
+  std::snprintf(buf, sizeof buf, "%.12g %.12g %.12g", g.spacing_m, g.spacing_m, g.spacing_m);
+  out << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
+      << buf << "</DataItem>\n    </Geometry>\n";
+  for (const auto& name : names)
+    out << "    <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << "     <DataItem Dimensions=\"1 " << g.ny << " " << g.nx
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/" << name
+        << "</DataItem>\n    </Attribute>\n";
+  out << "   </Grid>\n  </Grid>\n </Domain>\n</Xdmf>\n";
+  io::check_written(out, xdmf);
 }
 
 nlohmann::json to_json(const FieldSample& s) {

@@ -56,9 +56,18 @@ mixture::GridField stress_intensity_field(const RegularGrid& grid,
 nlohmann::json statistics(std::vector<double> values);
 
 void write_samples_csv(const std::filesystem::path& file, const std::vector<FieldSample>& samples);
-/// The grid samples as HDF5: 2D datasets (ny, nx), row 0 at y0, with origin and spacing.
+/// Where a sampled state sits on the scene's time axis (the bending angle in degrees for
+/// bending, the macroscopic strain for the RVE), as the field files and the MCA's snapshots.
+struct TimeLabel {
+  std::string axis;
+  double value = 0;
+};
+
+/// The grid samples as HDF5 in SI units: 2D datasets (ny, nx), row 0 at y0, the coordinates of
+/// the samples (`x_m` (nx), `y_m` (ny)), origin and spacing; and beside it (same stem, .xdmf) an
+/// XDMF file that shows it in ParaView as a rectilinear grid of point data at `time`.
 void write_grid_hdf5(const std::filesystem::path& file, const RegularGrid& grid,
-                     const std::vector<FieldSample>& samples);
+                     const std::vector<FieldSample>& samples, const TimeLabel& time);
 nlohmann::json to_json(const FieldSample& s);
 
 }  // namespace cermet::fe

@@ -174,17 +174,19 @@ PAIR_TYPES = {0: ("binder", "#e41a1c"), 1: ("TiC", "#ff7f00"), 2: ("interface", 
 
 
 def snapshot_angles(folder):
-    """[(group, bending angle in deg)] of a run's snapshots.h5, the angle interpolated in time
-    from series.csv (the snapshots carry their time only)."""
+    """[(group, bending angle in deg)] of a run's snapshots.h5: the exact angle each snapshot
+    records (attribute bending_angle_deg), or for older runs, which carry their time only, the
+    angle interpolated in time from series.csv."""
     import h5py
+    with h5py.File(os.path.join(folder, "snapshots.h5"), "r") as f:
+        groups = sorted(f.keys())
+        if all("bending_angle_deg" in f[g].attrs for g in groups):
+            return [(g, float(f[g].attrs["bending_angle_deg"])) for g in groups]
+        times_us = [f[g].attrs["time_s"] * 1e6 for g in groups]
     rows = read_csv(os.path.join(folder, "series.csv"))
     t = np.array([num(q["time_us"]) for q in rows])
     alpha = np.array([num(q["bending_angle_deg"]) for q in rows])
-    out = []
-    with h5py.File(os.path.join(folder, "snapshots.h5"), "r") as f:
-        for g in sorted(f.keys()):
-            out.append((g, float(np.interp(f[g].attrs["time_s"] * 1e6, t, alpha))))
-    return out
+    return [(g, float(np.interp(tg, t, alpha))) for g, tg in zip(groups, times_us)]
 
 
 def draw_cracks(ax, folder, group, panel_width_in, half_width_um=30.0):

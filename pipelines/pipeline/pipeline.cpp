@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <set>
 #include <sstream>
 
 #include "cermet/fe/fe_run.hpp"
@@ -613,6 +614,12 @@ json Driver::run_stages() {
     }
     const StagePlan p = plan(stage);
     std::string inputs = "stage " + stage + "\n" + chain_ + p.inputs;
+    // The programs that make the outputs are inputs too: a rebuilt program reruns its stages.
+    std::set<std::string> programs;
+    for (const auto& r : p.runs) programs.insert(r.program);
+    if (!p.inputs.empty()) programs.insert("cermet-pipeline");  // in-process work
+    for (const auto& name : programs)
+      inputs += "program " + name + " " + hash_file(bin_dir_ / name) + "\n";
     for (const auto& r : p.runs)
       inputs += "run " + r.name + " after " + std::to_string(r.after.size()) + "\n" +
                 scene_hash(scene_of(stage, r), schema_of(r.program), out_) + "\n";

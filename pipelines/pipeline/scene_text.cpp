@@ -72,6 +72,14 @@ std::string program_scene(const io::Parameters& params, const io::ParameterSchem
 
 std::string hash_text(const std::string& text) { return hex(fnv1a(text)); }
 
+std::string hash_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "missing";
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return hex(fnv1a(bytes.str()));
+}
+
 std::string scene_hash(const std::string& scene_text, const io::ParameterSchema& program,
                        const std::filesystem::path& made_under) {
   const std::string own = std::filesystem::absolute(made_under).lexically_normal().string();

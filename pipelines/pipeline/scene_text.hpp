@@ -24,6 +24,9 @@ std::string program_scene(const io::Parameters& params, const io::ParameterSchem
 
 /// 64-bit FNV-1a of `text`, 16 hex digits: change detection of inputs, not security.
 std::string hash_text(const std::string& text);
+/// Hash of a file's bytes (an executable: a rebuilt program does not reuse its old outputs);
+/// "missing" when it cannot be read.
+std::string hash_file(const std::filesystem::path& file);
 
 /// The hash of a scene text together with the contents of the files its path keys name (a
 /// material file edited in place changes the hash, its name unchanged) — except files under

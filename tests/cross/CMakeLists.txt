@@ -66,6 +66,15 @@ endforeach()
 add_test(NAME cross_report_offline COMMAND ${_check} offline ${_out}/summary.json)
 set_tests_properties(cross_report_offline PROPERTIES FIXTURES_REQUIRED cross_outputs LABELS "cross")
 
+# The MCA snapshots and the FE fields open together in ParaView: one time axis (the bending
+# angle), SI names, shared FE nodes, the grid's XDMF, plastic strain >= 0; with ParaView's own
+# reader where python3-paraview is installed (docs/theory/fe-output.md).
+add_test(NAME cross_paraview_outputs
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py ${_out} --angle 3.5)
+set_tests_properties(cross_paraview_outputs PROPERTIES FIXTURES_REQUIRED cross_outputs
+                     LABELS "cross")
+list(APPEND _check_tests cross_paraview_outputs)
+
 # Reuse: unchanged inputs reuse every stage; a changed comparison key reruns compare and report
 # only (the stages after it), not the simulations before it.
 add_test(NAME cross_pipeline_reuse

@@ -10,6 +10,11 @@ cermet_add_gtest(test_fe_material_point
   LIBS cermet_fe_light
   LABELS unit fe)
 
+cermet_add_gtest(test_fe_positivity_limiter
+  SOURCES test_fe_positivity_limiter.cpp
+  LIBS cermet_fe_light
+  LABELS unit fe)
+
 # The verification suite needs MPI initialised (distributed mesh): its own main, not gtest_main.
 add_executable(test_fe_verification test_fe_main.cpp test_fe_verification.cpp)
 target_link_libraries(test_fe_verification PRIVATE cermet_fe GTest::gtest cermet_warnings)

@@ -32,9 +32,14 @@ for out in sys.argv[1:]:
     xdmf = open(os.path.join(out, base + ".xdmf")).read()
     check(".h5:" in xdmf, f"{out}: xdmf names no HDF5 data")
     with h5py.File(os.path.join(out, "grid.h5")) as g:
-        for name in ["sigma_int_MPa", "dsigma_int_dx_MPa_per_um", "sigma_zz_MPa", "ux_um"]:
+        for name in ["stress_intensity_Pa", "dstress_intensity_dx_Pa_per_m", "stress_zz_Pa",
+                     "ux_m", "plastic_strain", "x_m", "y_m"]:
             check(name in g, f"grid.h5 lacks {name}")
-        check(g["sigma_int_MPa"].ndim == 2, "grid dataset is 2D")
+        check(g["stress_intensity_Pa"].shape == (len(g["y_m"]), len(g["x_m"])),
+              "grid dataset is 2D (ny, nx)")
+        # The limited DG field is nowhere negative (docs/theory/fe-output.md section 2).
+        check(not (g["plastic_strain"][:] < 0).any(), "grid plastic_strain >= 0")
+    check(os.path.exists(os.path.join(out, "grid.xdmf")), "grid.xdmf")
     check(os.path.exists(os.path.join(out, "grid.csv")), "grid.csv")
     check(not any(n.startswith(".staging") for n in os.listdir(out)), f"{out}: staging folder left")
     if bending:

@@ -60,7 +60,9 @@ def injected(bin_dir, work):
         # program, arguments, the n-th checked HDF5 write that fails, the file it names
         ("cermet-structure", ["--scene", structure_scene], [1, 3, 9, 13], "phase_map.h5"),
         ("cermet-mca", ["--scene", SCENES / "patch_test.ini"], [1, 2, 20, 45], "snapshots.h5"),
-        ("cermet-fe", ["--scene", SCENES / "fe_rve.ini"], [1, 5], "grid.h5"),
+        # (cermet-fe writes its field files through the checked layer too; the first is the
+        # first load step's.)
+        ("cermet-fe", ["--scene", SCENES / "fe_rve.ini"], [1, 5], "rve_0000.h5"),
         ("cermet-pipeline", ["--scene", SCENES / "study_tiny.ini", "--set",
                              "pipeline.stages=mixture,structure", "--set", "pipeline.rve=false", "--set",
                              "pipeline.multiscale=false"], [2], "phase_map.h5"),

@@ -75,7 +75,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   std::unique_ptr<SnapshotWriter> snaps;
   if (opt.write_snapshots) {
     snaps = std::make_unique<SnapshotWriter>(out.file("snapshots.h5"));
-    snaps->write(solver, "initial");
+    snaps->write(solver, "initial", scenario.snapshot_clock(solver, "initial"));
   }
   const std::filesystem::path series_file = out.file("series.csv");
   std::ofstream series(series_file);
@@ -131,7 +131,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
                   (snapshot_interval > 0 && step - last_snapshot >= snapshot_interval))) {
       const std::string name =
           label.empty() ? "t_" + std::to_string(solver.time_s() * 1e6) + "_us" : label;
-      snaps->write(solver, name);
+      snaps->write(solver, name, scenario.snapshot_clock(solver, name));
       scenario.on_snapshot(solver, name, out);
       last_snapshot = step;
     }
@@ -154,7 +154,7 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   output_start = std::chrono::steady_clock::now();
   progress.finish(scenario.status(solver));
   if (snaps) {
-    snaps->write(solver, "final");
+    snaps->write(solver, "final", scenario.snapshot_clock(solver, "final"));
     scenario.on_snapshot(solver, "final", out);
     snaps->finish(out.file("snapshots.xdmf"));
   }

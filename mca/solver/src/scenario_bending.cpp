@@ -287,10 +287,24 @@ class BendingScenario : public Scenario {
       char buf[64];
       std::snprintf(buf, sizeof buf, "alpha_%.2f_deg", snapshot_angles_deg_[next_snapshot_]);
       label = buf;
+      scheduled_snapshot_deg_.emplace_back(label, snapshot_angles_deg_[next_snapshot_]);
       ++next_snapshot_;
       return true;
     }
     return false;
+  }
+
+  /// The bending angle is the time axis, as in the FE's fields. A scheduled snapshot is the first
+  /// observation at or past its angle and is shown at that angle, so that ParaView pairs it with
+  /// the FE step of the same angle; its exact angle (a few thousandths of a degree more) is the
+  /// field `bending_angle_deg`.
+  SnapshotClock snapshot_clock(const Solver& s, const std::string& label) const override {
+    double shown_deg = alpha_ / kDeg;
+    for (const auto& [name, angle_deg] : scheduled_snapshot_deg_)
+      if (name == label) shown_deg = angle_deg;
+    return {"bending_angle_deg",
+            shown_deg,
+            {{"bending_angle_deg", alpha_ / kDeg}, {"time_s", s.time_s()}}};
   }
 
   /// Critical angle: after the global peak of the smoothed load, the first angle at which it
@@ -742,6 +756,7 @@ class BendingScenario : public Scenario {
   scene::BendingFixture fixture_;
   double critical_drop_, stop_fraction_, max_angle_rad_;
   std::vector<double> snapshot_angles_deg_;
+  std::vector<std::pair<std::string, double>> scheduled_snapshot_deg_;  ///< label, angle (deg)
   std::size_t next_snapshot_ = 0;
   double normalising_stress_Pa_ = 1;
   std::size_t mandrel_index_ = 0;

@@ -11,7 +11,8 @@ namespace cermet::mca {
 
 SnapshotWriter::SnapshotWriter(std::filesystem::path h5) : h5_(std::move(h5)), file_(h5_) {}
 
-void SnapshotWriter::write(const Solver& solver, const std::string& label) {
+void SnapshotWriter::write(const Solver& solver, const std::string& label,
+                           const SnapshotClock& clock) {
   const Model& m = solver.model();
   const auto& a = m.automata;
   const std::size_t n = a.size();
@@ -80,8 +81,12 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   write_points("crack_position_m", crack_xyz, nc, 3);
   write_points("crack_pair_type", crack_type, nc);
   file_.attribute(name, "time_s", solver.time_s());
+  file_.attribute(name, "time_axis", clock.axis);
+  file_.attribute(name, "time_value", clock.value);
+  for (const auto& [scalar, value] : clock.scalars)
+    if (scalar != "time_s") file_.attribute(name, scalar, value);
   file_.flush();
-  entries_.push_back({name, label, solver.time_s(), n, nc});
+  entries_.push_back({name, label, clock, n, nc});
 }
 
 void SnapshotWriter::finish(const std::filesystem::path& xdmf) {
@@ -93,8 +98,22 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
   std::ofstream out(xdmf);
   const std::string h5 = h5_.filename().string();
   out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-      << "<Xdmf Version=\"2.0\">\n <Domain>\n"
-      << "  <Grid Name=\"automata\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      << "<Xdmf Version=\"2.0\">\n <Domain>\n";
+  if (!entries_.empty())
+    out << "  <Information Name=\"time_axis\" Value=\"" << entries_.front().clock.axis << "\"/>\n";
+  out << "  <Grid Name=\"automata\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  // The snapshot's scalars (exact bending angle, simulated time) as field data of its grid.
+  const auto scalars = [&](const Entry& e) {
+    char value[32];
+    for (const auto& [name, v] : e.clock.scalars) {
+      std::snprintf(value, sizeof value, "%.9g", v);
+      out << "    <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Grid\">\n"
+          << "      <DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" "
+             "Format=\"XML\">"
+          << value << "</DataItem>\n    </Attribute>\n";
+    }
+  };
+  char time_value[32];
   const auto attribute = [&](const Entry& e, const char* name, const char* type, int comps,
                              const char* number, int precision) {
     const char* center = "Node";
@@ -106,8 +125,9 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
         << "    </Attribute>\n";
   };
   for (const auto& e : entries_) {
+    std::snprintf(time_value, sizeof time_value, "%.9g", e.clock.value);
     out << "   <Grid Name=\"" << e.group << "\" GridType=\"Uniform\">\n"
-        << "    <Time Value=\"" << e.time_s << "\"/>\n"
+        << "    <Time Value=\"" << time_value << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.automata
         << "\" NodesPerElement=\"1\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"" << e.automata
@@ -126,6 +146,7 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
     attribute(e, "phase", "Scalar", 1, "UChar", 1);
     attribute(e, "particle_id", "Scalar", 1, "Int", 4);
     attribute(e, "broken_bonds", "Scalar", 1, "UInt", 2);
+    scalars(e);
     out << "   </Grid>\n";
   }
   out << "  </Grid>\n";
@@ -133,8 +154,9 @@ void SnapshotWriter::write_xdmf(const std::filesystem::path& xdmf) const {
   out << "  <Grid Name=\"cracks\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& e : entries_) {
     if (e.cracks == 0) continue;
+    std::snprintf(time_value, sizeof time_value, "%.9g", e.clock.value);
     out << "   <Grid Name=\"" << e.group << "_cracks\" GridType=\"Uniform\">\n"
-        << "    <Time Value=\"" << e.time_s << "\"/>\n"
+        << "    <Time Value=\"" << time_value << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.cracks
         << "\" NodesPerElement=\"1\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\">\n      <DataItem Dimensions=\"" << e.cracks

@@ -9,6 +9,7 @@
 
 #include "cermet/io/parameters.hpp"
 #include "cermet/io/staged_output.hpp"
+#include "cermet/mca/snapshot_clock.hpp"
 #include "cermet/mca/solver.hpp"
 #include "cermet/scene/specimen.hpp"
 
@@ -34,6 +35,11 @@ class Scenario {
   virtual std::string status(const Solver& solver) const = 0;
   /// Whether the scenario wants a snapshot now (e.g. at set bending angles), and its label.
   virtual bool snapshot_due(const Solver& /*solver*/, std::string& /*label*/) { return false; }
+  /// The time axis of the snapshot `label` now: simulated time unless the scene has a better
+  /// load parameter (bending: the bending angle).
+  virtual SnapshotClock snapshot_clock(const Solver& solver, const std::string& /*label*/) const {
+    return {"time_s", solver.time_s(), {{"time_s", solver.time_s()}}};
+  }
   /// Called after the run driver wrote a snapshot (pictures of that moment, e.g. crack patterns).
   virtual void on_snapshot(const Solver& /*solver*/, const std::string& /*label*/,
                            const io::StagedOutput& /*out*/) {}
