@@ -689,7 +689,10 @@ void ElastoplasticProblem::follow_load_path(const std::vector<double>& targets,
   save_converged_state();
   std::size_t next = 0;
   double nominal = targets.front();
-  double increment = nominal;
+  // The first increment is where yielding starts under the load points: it is the hardest for
+  // Newton (9 iterations at the full step on the main job's map, 3 + 8 in two halves), so it
+  // starts smaller and the increments grow back (fe-newton.md §5).
+  double increment = nominal * settings_.newton.first_increment;
   int halvings = 0;
   while (next < targets.size()) {
     const double target = targets[next];
@@ -731,11 +734,9 @@ void ElastoplasticProblem::follow_load_path(const std::vector<double>& targets,
         ++next;
         if (next < targets.size()) nominal = targets[next] - targets[next - 1];
       }
-      if (halvings > 0) {
-        --halvings;
-        increment *= 2;
-      }
-      increment = std::min(increment, nominal);
+      // Grow after a converged increment (back from a cut-back or the smaller first one).
+      if (halvings > 0) --halvings;
+      increment = std::min(2 * increment, nominal);
     } else {
       // Cut back: restore the last converged state and retry with half the increment.
       solution_ = converged_solution_;

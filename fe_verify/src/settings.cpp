@@ -46,6 +46,9 @@ void declare_fe_parameters(io::ParameterSchema& s) {
          "Converged when |residual| <= tolerance * |force scale| (and the macro equations)", true);
   s.integer("fe.max_cutbacks", 8, 0, 40,
             "Halvings of a load increment that fails to converge before the run stops (exit 3)");
+  s.real("fe.first_increment", 0.5, 1e-3, 1.0, "",
+         "First load increment as a fraction of the nominal one (plasticity starts in it); "
+         "increments double after each converged one, up to the nominal");
   s.choice("fe.linear_solver", "auto", {"auto", "cg_amg", "direct"},
            "cg_amg: CG with Trilinos AMG (parallel, large meshes); direct: Amesos MUMPS (small); "
            "auto: direct up to 100k DoFs on one rank, else cg_amg");
@@ -128,6 +131,7 @@ Settings read_settings(const io::Parameters& p) {
   s.newton.max_iterations = static_cast<int>(p.integer("fe.newton_max_iterations"));
   s.newton.tolerance = p.real("fe.newton_tolerance");
   s.newton.max_cutbacks = static_cast<int>(p.integer("fe.max_cutbacks"));
+  s.newton.first_increment = p.real("fe.first_increment");
   const std::string ls = p.text("fe.linear_solver");
   s.linear.solver = ls == "direct"   ? LinearSolver::Direct
                     : ls == "cg_amg" ? LinearSolver::CgAmg
@@ -185,6 +189,7 @@ nlohmann::json to_json(const Settings& s) {
   j["dilatation"] = s.bbar ? "bbar" : "standard";
   j["load_steps"] = s.load_steps;
   j["newton_tolerance"] = s.newton.tolerance;
+  j["first_increment"] = s.newton.first_increment;
   j["linear_solver"] = s.linear.solver == LinearSolver::Direct  ? "direct"
                        : s.linear.solver == LinearSolver::CgAmg ? "cg_amg"
                                                                 : "auto";

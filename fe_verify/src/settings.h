@@ -26,8 +26,11 @@ enum class Forcing { EisenstatWalker, Fixed };
 
 struct NewtonSettings {
   int max_iterations = 40;
-  double tolerance = 1e-10;        ///< on the scaled residual (see ElastoplasticProblem::newton)
-  int max_cutbacks = 8;            ///< halvings of one load increment before giving up
+  double tolerance = 1e-10;  ///< on the scaled residual (see ElastoplasticProblem::newton)
+  int max_cutbacks = 8;      ///< halvings of one load increment before giving up
+  /// The first load increment as a fraction of the nominal one; later increments double after
+  /// each converged one, up to the nominal (docs/theory/fe-newton.md §5).
+  double first_increment = 0.5;
   double divergence_factor = 1e6;  ///< residual growth that counts as divergence
 };
 
