@@ -6,6 +6,8 @@
 //    specimen with one phase (mca.material = binder | ceramic);
 // 3. place automata, link them, give bonds their strengths;
 // 4. run the scenario; write series.csv, breaks.csv, snapshots.h5/.xdmf, summary.json.
+// Checkpoints (checkpoint.* keys, and on SIGTERM/SIGINT: exit 75) and --restart FILE continue a
+// run bitwise (docs/user-guide.md, "Checkpoint and restart").
 // --bench instead measures automaton-steps per second (elastic only and full physics).
 #include <cstdio>
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/parameters.hpp"
 #include "cermet/mca/run_scene.hpp"
 #include "cermet/mca/scenario.hpp"
@@ -77,7 +80,17 @@ int run(const cli::CommonOptions& opts, const io::Parameters& p, const po::varia
   ro.quiet = opts.quiet;
   ro.threads = opts.threads;
   ro.sweep_chunk_automata = std::size_t(chunk);
-  mca::run_scene(p, opts.out, ro);
+  if (vm.count("restart")) ro.restart_file = vm["restart"].as<std::string>();
+  ro.resume = vm.count("resume") > 0;
+  if (!ro.restart_file.empty() && ro.resume)
+    throw io::InputError(io::input_message("command line", "--resume", "given with --restart",
+                                           "one of --restart FILE and --resume"));
+  try {
+    mca::run_scene(p, opts.out, ro);
+  } catch (const mca::RunInterrupted& e) {
+    std::fprintf(stderr, "cermet-mca: %s\n", e.what());
+    return mca::kExitCheckpointed;
+  }
   if (!opts.quiet)
     std::fprintf(stderr, "cermet-mca: wrote %s\n", (opts.out / "summary.json").c_str());
   return io::kExitOk;
@@ -91,18 +104,31 @@ int main(int argc, char** argv) {
   program.description =
       "Movable-cellular-automaton simulation of a TiC-NiCr cermet specimen (three-point bending, "
       "uniaxial tension/compression, patch test) with many-body elastic-plastic automata and "
-      "Drucker-Prager bond breakage.";
+      "Drucker-Prager bond breakage. Exit code 75: the run wrote a checkpoint and stopped "
+      "(SIGTERM, "
+      "SIGINT or checkpoint.stop_at_step); continue it with --restart.";
   program.sample_runs =
       "  cermet-mca --scene data/scenes/three_point_bending.ini --out out/bending\n"
       "  cermet-mca --scene data/scenes/uniaxial_tension.ini --set uniaxial.velocity_m_per_s=2\n"
-      "  cermet-mca --scene data/scenes/three_point_bending.ini --bench --threads 2\n";
+      "  cermet-mca --scene data/scenes/three_point_bending.ini --bench --threads 2\n"
+      "  cermet-mca --scene data/scenes/three_point_bending.ini --set checkpoint.every_minutes=10 "
+      "--out out/bending\n"
+      "  cermet-mca --scene data/scenes/three_point_bending.ini --restart "
+      "out/bending/checkpoint.h5 "
+      "--out out/bending\n";
   program.declare = mca::declare_scene_parameters;
   program.extra_options = [](po::options_description& d) {
     d.add_options()("bench", "measure automaton-steps per second (elastic and full physics)")(
         "bench-steps", po::value<long>()->default_value(1000), "steps per --bench case")(
         "sweep-chunk", po::value<long>()->default_value(512),
         "automata per chunk of the fused time-step sweep, at least (speed only: the scalar solver "
-        "gives bitwise the same results for any value)");
+        "gives bitwise the same results for any value)")(
+        "restart", po::value<std::string>(),
+        "continue the run from this checkpoint (written for the same scene by this build; the "
+        "continued run is bitwise the uninterrupted one)")(
+        "resume",
+        "continue from the run's own checkpoint (checkpoint.file) if it has one that fits, else "
+        "start from the beginning");
   };
   program.body = run;
   return cli::run_program(program, argc, argv);

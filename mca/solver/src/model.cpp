@@ -35,72 +35,11 @@ double Model::max_sound_speed_m_per_s() const {
 std::size_t Model::memory_bytes() const {
   std::size_t b = 0;
   const auto add = [&](const auto& v) { b += v.capacity() * sizeof(v[0]); };
-  const auto& a = automata;
-  for (const auto* v : {&a.ref_x,
-                        &a.ref_y,
-                        &a.ux,
-                        &a.uy,
-                        &a.vx,
-                        &a.vy,
-                        &a.omega,
-                        &a.theta,
-                        &a.dx_step,
-                        &a.dy_step,
-                        &a.dtheta_step,
-                        &a.fx,
-                        &a.fy,
-                        &a.torque,
-                        &a.mass,
-                        &a.inv_mass,
-                        &a.inv_inertia,
-                        &a.prescribed_vx,
-                        &a.prescribed_vy,
-                        &a.sxx,
-                        &a.syy,
-                        &a.sxy,
-                        &a.szz,
-                        &a.mean_stress,
-                        &a.eq_plastic_strain,
-                        &a.mean_increment,
-                        &a.ret_centre,
-                        &a.ret_centre_scale,
-                        &a.ret_dev_scale,
-                        &a.plastic_work,
-                        &a.damping_work,
-                        &a.shear_Pa,
-                        &a.inv_shear_Pa,
-                        &a.mean_coupling,
-                        &a.mean_factor})
-    add(*v);
-  add(a.material);
-  add(a.phase);
-  add(a.tic_fraction);
-  add(a.particle);
-  add(a.motion);
-  add(a.yielded);
-  add(a.broken_bonds);
-  add(a.failed);
-  add(a.slot_begin);
-  add(a.slots);
-  const auto& p = pairs;
-  add(p.i);
-  add(p.j);
-  for (const auto* v : {&p.q_i, &p.q_j, &p.sigma, &p.tau, &p.nx, &p.ny, &p.dl, &p.deps_i, &p.deps_j,
-                        &p.compressive_strength_Pa, &p.strength_ratio, &p.contact_gap_m, &p.fx,
-                        &p.fy, &p.torque_i, &p.torque_j, &p.slip_work})
-    add(*v);
-  add(p.state);
-  add(p.type);
-  const auto& c = contacts;
-  add(c.i);
-  add(c.j);
-  add(c.tau);
-  add(c.fx);
-  add(c.fy);
-  add(c.torque);
-  add(c.energy);
-  add(c.slot_begin);
-  add(c.slots);
+  automata.for_each_field([&](const char*, const auto& v, auto) { add(v); });
+  add(automata.slot_begin);
+  add(automata.slots);
+  pairs.for_each_field([&](const char*, const auto& v, auto) { add(v); });
+  contacts.for_each_field([&](const char*, const auto& v) { add(v); });
   return b;
 }
 

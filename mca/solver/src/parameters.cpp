@@ -34,6 +34,7 @@ void declare_mca_parameters(io::ParameterSchema& s) {
   s.integer("output.snapshots", 5, 0, 10000, "HDF5 snapshots over the run (0: final state only)");
   s.integer("output.energy_check_interval", 200, 1, 1000000,
             "Steps between energy bookkeeping and blow-up checks");
+  declare_checkpoint_parameters(s);
 }
 
 RunConfig read_mca_parameters(const io::Parameters& p) {
@@ -55,6 +56,8 @@ RunConfig read_mca_parameters(const io::Parameters& p) {
   c.snapshot_count = int(p.integer("output.snapshots"));
   c.energy_check_interval = int(p.integer("output.energy_check_interval"));
   c.seed = std::uint64_t(p.integer("mca.seed"));
+  c.checkpoint = read_checkpoint_parameters(p);
+  c.scene_text = checkpoint_scene_text(p);
   return c;
 }
 

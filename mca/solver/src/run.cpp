@@ -9,9 +9,11 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/output_file.hpp"
 #include "cermet/io/progress.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/lattice_report.hpp"
 #include "cermet/mca/snapshot_writer.hpp"
 #include "cermet/mca/stability.hpp"
+#include "cermet/mca/state_stream.hpp"
 #include "cermet/mixture/pair_strength.hpp"
 
 namespace cermet::mca {
@@ -72,19 +74,55 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
   // Without an explicit end time the scenario stops itself; 3x its estimate is a safety net.
   const double time_limit = config.end_time_s > 0 ? config.end_time_s : 3.0 * expected;
 
+  // Checkpoints (checkpoint.hpp): the run driver's position is saved with the solver's and the
+  // scenario's state; a restart loads it all over this freshly built run.
+  const CheckpointSettings& cp = config.checkpoint;
+  const std::filesystem::path checkpoint = checkpoint_file(cp, out.out_dir());
+  std::filesystem::path restart = opt.restart_file;
+  if (restart.empty() && opt.resume && std::filesystem::exists(checkpoint)) restart = checkpoint;
+  const CheckpointIdentity identity{config.scene_text, opt.write_snapshots};
+  long steps_into_chunk = 0, last_row = 0, last_snapshot = 0;
+
   std::unique_ptr<SnapshotWriter> snaps;
-  if (opt.write_snapshots) {
+  const auto driver_state = [&](StateStream& st) {
+    st.io(steps_into_chunk);
+    st.io(last_row);
+    st.io(last_snapshot);
+    if (snaps) st.io(*snaps);
+  };
+  const std::filesystem::path series_file = out.file("series.csv");
+  if (!restart.empty()) {
+    StateStream driver = read_checkpoint(restart, identity, solver, scenario, out);
+    // The checkpoint's copy of the snapshot file is read back into a new one, call by call.
+    const std::filesystem::path earlier = out.file(".snapshots.checkpoint.h5");
+    if (opt.write_snapshots) {
+      std::filesystem::rename(out.file("snapshots.h5"), earlier);
+      snaps = std::make_unique<SnapshotWriter>(out.file("snapshots.h5"));
+    }
+    driver_state(driver);
+    if (!driver.at_end())
+      throw CheckpointRefused(
+          io::input_message(restart.string(), "--restart", "damaged: driver state"));
+    if (snaps) {
+      snaps->copy_earlier(earlier);
+      std::filesystem::remove(earlier);
+    }
+    if (!opt.quiet)
+      std::fprintf(stderr, "cermet-mca: continuing from %s at step %ld (t = %.6g us)\n",
+                   restart.c_str(), solver.step_count(), solver.time_s() * 1e6);
+  } else if (opt.write_snapshots) {
     snaps = std::make_unique<SnapshotWriter>(out.file("snapshots.h5"));
     snaps->write(solver, "initial");
   }
-  const std::filesystem::path series_file = out.file("series.csv");
-  std::ofstream series(series_file);
-  series << "time_us,step,kinetic_J_per_m,elastic_J_per_m,plastic_J_per_m,fracture_J_per_m,"
-            "damping_J_per_m,friction_J_per_m,external_work_J_per_m,balance_residual_J_per_m,"
-            "broken_binder,"
-            "broken_tic,broken_interface,broken_transition";
-  for (const auto& c : scenario.columns()) series << "," << c;
-  series << "\n";
+  std::ofstream series(series_file, restart.empty() ? std::ios::trunc : std::ios::app);
+  if (restart.empty()) {
+    series << "time_us,step,kinetic_J_per_m,elastic_J_per_m,plastic_J_per_m,fracture_J_per_m,"
+              "damping_J_per_m,friction_J_per_m,external_work_J_per_m,balance_residual_J_per_m,"
+              "broken_binder,"
+              "broken_tic,broken_interface,broken_transition";
+    for (const auto& c : scenario.columns()) series << "," << c;
+    series << "\n";
+  }
   const auto write_row = [&](const std::vector<double>& scene_values) {
     const EnergyLedger& e = solver.energy();
     const auto b = solver.broken_by_type();
@@ -103,11 +141,42 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
     // after the whole run.
     if (!series) throw io::OutputError(io::output_message(series_file, "the file"));
   };
-  write_row(scenario.observe(solver));
+  if (restart.empty()) write_row(scenario.observe(solver));
+
+  // After every step: a checkpoint when one is due; after a signal or at checkpoint.stop_at_step
+  // the run stops there (RunInterrupted).
+  StopSignals signals;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const auto checkpoint_boundary = [&] {
+    const long step = solver.step_count();
+    const int signal = StopSignals::pending();
+    const bool stop = signal != 0 || (cp.stop_at_step > 0 && step == cp.stop_at_step);
+    const bool due =
+        stop || (cp.every_steps > 0 && step % cp.every_steps == 0) ||
+        (cp.every_minutes > 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint)
+                 .count() >= 60.0 * cp.every_minutes);
+    if (!due) return;
+    series.flush();
+    io::check_written(series, series_file);
+    StateStream driver;
+    driver_state(driver);
+    const CheckpointWriteReport r =
+        write_checkpoint(checkpoint, identity, solver, scenario, driver, out);
+    last_checkpoint = std::chrono::steady_clock::now();
+    if (!opt.quiet)
+      std::fprintf(
+          stderr, "cermet-mca: checkpoint at step %ld (t = %.6g us): %s, %.1f MB in %.2f s\n", step,
+          solver.time_s() * 1e6, checkpoint.c_str(), double(r.bytes) / 1e6, r.seconds);
+    if (stop)
+      throw RunInterrupted(checkpoint, step,
+                           signal == SIGTERM  ? "stopped by SIGTERM"
+                           : signal == SIGINT ? "stopped by SIGINT"
+                                              : "stopped at checkpoint.stop_at_step");
+  };
 
   io::Progress progress("cermet-mca " + scenario.name(), opt.quiet);
   std::string stop_reason = "scenario finished";
-  long last_row = 0, last_snapshot = 0;
   // Time outside the solver's step: energy checks, observation, series rows, snapshots, progress
   // and the final files (the "output" phase of the timing report).
   double output_s = 0;
@@ -116,7 +185,13 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - output_start).count();
   };
   while (true) {
-    solver.run_steps(chunk);
+    // A chunk of steps between observations, step by step for the checkpoints (a restart comes
+    // back into the chunk where the checkpoint left it).
+    for (; steps_into_chunk < chunk; checkpoint_boundary()) {
+      solver.step();
+      ++steps_into_chunk;
+    }
+    steps_into_chunk = 0;
     output_start = std::chrono::steady_clock::now();
     solver.update_energy();  // NaN / blow-up → io::NumericalError
     std::vector<double> values = scenario.observe(solver);

@@ -6,6 +6,7 @@
 #include "cermet/io/keyed_input.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/parameters.hpp"
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/stability.hpp"
@@ -51,8 +52,10 @@ PreparedMap prepare_phase_map(const io::Parameters& p) {
   return out;
 }
 
-nlohmann::json run_scene(const io::Parameters& p, const std::filesystem::path& out_dir,
-                         const RunOptions& options) {
+namespace {
+
+nlohmann::json run_scene_once(const io::Parameters& p, const std::filesystem::path& out_dir,
+                              const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const scene::Specimen specimen = scene::read_specimen(p);
   const mixture::MaterialLaw law = mixture::read_material_law(p);
@@ -79,7 +82,27 @@ nlohmann::json run_scene(const io::Parameters& p, const std::filesystem::path& o
   summary["run"] = to_json(cfg);
   summary.update(result);
   out.commit(summary);
+  // The run is complete: its checkpoint has nothing left to continue.
+  std::error_code ec;
+  std::filesystem::remove(checkpoint_file(cfg.checkpoint, out_dir), ec);
   return summary;
+}
+
+}  // namespace
+
+nlohmann::json run_scene(const io::Parameters& p, const std::filesystem::path& out_dir,
+                         const RunOptions& options) {
+  if (!options.resume || !options.restart_file.empty()) return run_scene_once(p, out_dir, options);
+  try {
+    return run_scene_once(p, out_dir, options);
+  } catch (const CheckpointRefused& e) {
+    // The run's own checkpoint is stale (another build or scene): start from the beginning.
+    if (!options.quiet)
+      std::fprintf(stderr, "cermet-mca: not resuming: %s; running from the start\n", e.what());
+    RunOptions fresh = options;
+    fresh.resume = false;
+    return run_scene_once(p, out_dir, fresh);
+  }
 }
 
 }  // namespace cermet::mca

@@ -25,6 +25,7 @@
 #include "cermet/mca/pictures.hpp"
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/scenarios.hpp"
+#include "cermet/mca/state_stream.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cermet/mixture/pair_strength.hpp"
 
@@ -458,6 +459,35 @@ class BendingScenario : public Scenario {
                   "docs/theory/mass-scaling.md section 4)",
                   k.max_loading, k.max_loading_angle_deg, max_kinetic_ratio_);
     return {buf};
+  }
+
+  void checkpoint_state(StateStream& s) override {
+    s.io(max_alpha_);
+    s.io(comparison_captured_);
+    s.io(stress_map_written_);
+    s.io(comparison_);
+    s.io(comparison_rows_);
+    s.io(next_snapshot_);
+    s.io(contact_travel_);
+    s.io(force_);
+    s.io(alpha_);
+    s.io(peak_);
+    s.io(alpha_at_peak_);
+    s.io(failure_alpha_);
+    s.io(energy_);
+    s.io(smoothed_);
+    s.io(raw_peak_);
+    s.io(failed_);
+    s.io(curve_);
+    s.io(smoothed_curve_);
+    s.io(kinetic_samples_);
+    s.io(peak_sample_);
+    s.io(samples_);
+    s.io(tally_);
+    s.io(tally_at_failure_);
+    s.io(plastic_now_);
+    s.io(plastic_at_failure_);
+    s.io(at_peak_);
   }
 
   void write_outputs(const Solver&, const io::StagedOutput& out) const override {

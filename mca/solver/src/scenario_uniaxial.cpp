@@ -11,6 +11,7 @@
 #include "cermet/mca/load_program.hpp"
 #include "cermet/mca/scenario.hpp"
 #include "cermet/mca/scenarios.hpp"
+#include "cermet/mca/state_stream.hpp"
 #include "cermet/mca/uniaxial.hpp"
 #include "cermet/mixture/stress_measures.hpp"
 
@@ -142,6 +143,17 @@ class UniaxialScenario : public Scenario {
             {"effective_height_um", gauge_->effective_height_m() * 1e6},
             {"broken_bonds", s.breaks().size()}};
   }
+  void checkpoint_state(StateStream& s) override {
+    s.io(last_);
+    s.io(grip_strain_);
+    s.io(max_grip_strain_);
+    s.io(unloaded_);
+    s.io(peak_);
+    s.io(strain_at_peak_);
+    s.io(apparent_modulus_);
+    s.io(fit_);
+    s.io(failed_);
+  }
 
  private:
   nlohmann::json program_json() const {
@@ -216,6 +228,7 @@ class PatchScenario : public Scenario {
              "interior automata (six bonds) vs Hooke's law for the boundary strain; "
              "finite-duration dynamics leave a residue that shrinks with patch.duration_ns"}};
   }
+  void checkpoint_state(StateStream& s) override { s.io(deviation_); }
 
  private:
   double deviation(const Solver& s) const {

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cermet/io/errors.hpp"
 #include "cermet/io/output_file.hpp"
+#include "cermet/mca/state_stream.hpp"
 #include "cermet/mixture/stress_measures.hpp"
 
 namespace cermet::mca {
@@ -18,13 +20,14 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   char name[64];
   std::snprintf(name, sizeof name, "snapshot_%04d", int(entries_.size()));
   file_.create_group(name);
+  calls_.push_back({Call::Group, name, {}, io::h5::Element::F64, {}, 0.0});
   const std::string g = std::string(name) + "/";
   // One point set of n automata with `components` values each.
   const auto write_points = [&](const char* field, const auto& values, std::size_t count,
                                 std::uint64_t components = 1) {
     std::vector<std::uint64_t> dims = {count};
     if (components > 1) dims.push_back(components);
-    file_.write(g + field, values, dims);
+    put(g + field, values, dims);
   };
   std::vector<double> xyz(3 * n), vel(3 * n), stress(9 * n), s_int(n), s_mean(n);
   // The lattice site of each automaton (its reference position) beside the current one, so that a
@@ -80,8 +83,82 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   write_points("crack_position_m", crack_xyz, nc, 3);
   write_points("crack_pair_type", crack_type, nc);
   file_.attribute(name, "time_s", solver.time_s());
+  calls_.push_back({Call::Attribute, name, "time_s", io::h5::Element::F64, {}, solver.time_s()});
   file_.flush();
+  calls_.push_back({Call::Flush, {}, {}, io::h5::Element::F64, {}, 0.0});
   entries_.push_back({name, label, solver.time_s(), n, nc});
+}
+
+void SnapshotWriter::Entry::checkpoint_state(StateStream& s) {
+  s.io(group);
+  s.io(label);
+  s.io(time_s);
+  s.io(automata);
+  s.io(cracks);
+}
+
+void SnapshotWriter::Call::checkpoint_state(StateStream& s) {
+  s.io(kind);
+  s.io(path);
+  s.io(name);
+  s.io(element);
+  s.io(dims);
+  s.io(value);
+}
+
+void SnapshotWriter::checkpoint_state(StateStream& s) {
+  s.io(entries_);
+  s.io(calls_);
+}
+
+void SnapshotWriter::copy_earlier(const std::filesystem::path& earlier) {
+  using io::h5::Element;
+  const io::h5::Reader in(earlier, "the snapshot file kept in a cermet-mca checkpoint");
+  const auto copy = [&](const Call& c, auto element_type) {
+    using T = decltype(element_type);
+    const std::vector<T> data = in.read<T>(c.path, io::h5::element_count(c.dims));
+    if (data.size() != io::h5::element_count(c.dims))
+      in.fail(c.path, "dataset of another size than the checkpoint recorded");
+    file_.write(c.path, data, c.dims);
+  };
+  for (const Call& c : calls_) {
+    switch (c.kind) {
+      case Call::Group:
+        file_.create_group(c.path);
+        break;
+      case Call::Attribute:
+        file_.attribute(c.path, c.name, c.value);
+        break;
+      case Call::Flush:
+        file_.flush();
+        break;
+      case Call::Dataset:
+        switch (c.element) {
+          case Element::U8:
+            copy(c, std::uint8_t{});
+            break;
+          case Element::U16:
+            copy(c, std::uint16_t{});
+            break;
+          case Element::U32:
+            copy(c, std::uint32_t{});
+            break;
+          case Element::I32:
+            copy(c, std::int32_t{});
+            break;
+          case Element::U64:
+            copy(c, std::uint64_t{});
+            break;
+          case Element::F32:
+            copy(c, float{});
+            break;
+          case Element::F64:
+            copy(c, double{});
+            break;
+        }
+        break;
+    }
+  }
 }
 
 void SnapshotWriter::finish(const std::filesystem::path& xdmf) {

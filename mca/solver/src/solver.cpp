@@ -5,6 +5,7 @@
 // unconditionally unstable).
 #include "cermet/mca/solver.hpp"
 #include "cermet/mca/stability.hpp"
+#include "cermet/mca/state_stream.hpp"
 #include "cermet/mca/wavefront.hpp"
 #include "stages/lattice_kernels.hpp"
 
@@ -337,6 +338,28 @@ void Solver::refresh_tensors() {
   const auto& r = *runs_;
   stages::averaged_stress(face_stress_view(a, p, r), r.face.data(), r.face.data() + r.face.size(),
                           f);
+}
+
+void Solver::checkpoint_state(StateStream& s) {
+  // Not saved, because the next step overwrites it before reading it: the per-chunk moves and
+  // breaks (written by the drift and bond stages), the rigid-body forces on automata (cleared for
+  // the automata they touched, then recomputed), the bond stage's finish flags.
+  s.io(time_s_);
+  s.io(steps_);
+  s.io(energy_);
+  s.io(breaks_);
+  s.io(phase_s_);
+  s.io(ux_at_rebuild_);
+  s.io(uy_at_rebuild_);
+  s.io(contacts_dirty_);
+  s.io(cylinder_travel_since_rebuild_);
+  s.io(contact_slip_work_);
+  s.io(grip_fx_);
+  s.io(grip_fy_);
+  const std::size_t n = model_.automaton_count();
+  if (ux_at_rebuild_.size() != n || uy_at_rebuild_.size() != n ||
+      grip_fx_.size() != prescribed_.size() || grip_fy_.size() != prescribed_.size())
+    throw std::runtime_error("solver state of another model");
 }
 
 void Solver::run_steps(long count) {

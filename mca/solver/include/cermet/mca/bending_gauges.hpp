@@ -82,6 +82,15 @@ class BreakTally {
   /// Interface-type breaks of either cause over all broken bonds (the former interface share).
   double interface_share_all_causes() const;
   nlohmann::json to_json() const;
+  /// Saves or loads the counts (state_stream.hpp, for a checkpoint).
+  template <class Stream>
+  void checkpoint_state(Stream& s) {
+    s.io(seen_);
+    s.io(bonds_);
+    s.io(failed_);
+    s.io(failed_at_interface_);
+    s.io(failed_ids_);
+  }
 
  private:
   std::size_t seen_ = 0;

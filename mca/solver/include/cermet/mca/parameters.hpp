@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cermet/io/parameters.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/mass_scaling.hpp"
 #include "cermet/mca/solver.hpp"
 
@@ -25,6 +26,8 @@ struct RunConfig {
   int energy_check_interval = 200;      ///< steps between energy/blow-up checks
   std::uint64_t seed = 1;
   std::string time_step_safety_origin = "scene";  ///< where k was set, for its input errors
+  CheckpointSettings checkpoint;
+  std::string scene_text;  ///< checkpoint_scene_text(): what a checkpoint must have been made for
 };
 
 void declare_mca_parameters(io::ParameterSchema& schema);

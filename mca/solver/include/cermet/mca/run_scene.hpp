@@ -23,8 +23,11 @@ struct PreparedMap {
 /// The phase map a scene asks for.
 PreparedMap prepare_phase_map(const io::Parameters& params);
 
-/// Runs the scene into `out_dir` (staged: complete or nothing) and returns the summary it wrote.
-/// Throws io::InputError / io::NumericalError like the executable.
+/// Runs the scene into `out_dir` (staged: complete or nothing) and returns the summary it wrote;
+/// a complete run removes its checkpoint file. With options.resume, continues from the run's own
+/// checkpoint when it has one that fits (else says why on stderr and starts afresh). Throws
+/// io::InputError / io::NumericalError like the executable, RunInterrupted (checkpoint.hpp) when a
+/// signal stopped the run after its checkpoint.
 nlohmann::json run_scene(const io::Parameters& params, const std::filesystem::path& out_dir,
                          const RunOptions& options);
 

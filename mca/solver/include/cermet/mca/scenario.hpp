@@ -14,6 +14,8 @@
 
 namespace cermet::mca {
 
+class StateStream;
+
 class Scenario {
  public:
   virtual ~Scenario() = default;
@@ -44,6 +46,10 @@ class Scenario {
   virtual std::vector<std::string> warnings(const Solver& /*solver*/) const { return {}; }
   /// Extra outputs (curves, pictures) into the staged output folder.
   virtual void write_outputs(const Solver& /*solver*/, const io::StagedOutput& /*out*/) const {}
+  /// Saves or loads (state_stream.hpp) what changes during the run: observables, the rules'
+  /// curves and records, the next snapshot. What setup() and start() derive from the scene and
+  /// the model (fixtures, gauges, load programs) is rebuilt by them on restart, not saved.
+  virtual void checkpoint_state(StateStream& stream) = 0;
 };
 
 /// [scene] kind and the keys of every scenario.

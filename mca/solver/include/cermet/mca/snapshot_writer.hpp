@@ -12,6 +12,8 @@
 
 namespace cermet::mca {
 
+class StateStream;
+
 class SnapshotWriter {
  public:
   /// `h5` is created (truncated). Throws io::OutputError if it cannot be.
@@ -27,12 +29,38 @@ class SnapshotWriter {
   void finish(const std::filesystem::path& xdmf);
   int count() const { return int(entries_.size()); }
 
+  /// Saves or loads the record of what was written (checkpoint.hpp): the snapshots and every
+  /// group, dataset and attribute call in order.
+  void checkpoint_state(StateStream& stream);
+  /// After a restart (checkpoint_state() loaded into a writer of a new file): writes again, in
+  /// the same order, every recorded group, dataset and attribute, reading the datasets from
+  /// `earlier`, the snapshot file the checkpoint kept. Throws io::InputError if it lacks one.
+  void copy_earlier(const std::filesystem::path& earlier);
+
  private:
   struct Entry {
     std::string group, label;
     double time_s;
     std::size_t automata, cracks;
+    void checkpoint_state(StateStream& stream);
   };
+  /// One call made on the file, recorded so that a restarted run can repeat it.
+  struct Call {
+    enum Kind : std::uint8_t { Group, Dataset, Attribute, Flush } kind = Group;
+    std::string path;  ///< group, dataset or the attribute's object
+    std::string name;  ///< attribute name
+    io::h5::Element element = io::h5::Element::F64;
+    std::vector<std::uint64_t> dims;
+    double value = 0;  ///< attribute value
+    void checkpoint_state(StateStream& stream);
+  };
+  template <class T>
+  void put(const std::string& path, const std::vector<T>& data,
+           const std::vector<std::uint64_t>& dims) {
+    file_.write(path, data, dims);
+    calls_.push_back({Call::Dataset, path, {}, io::h5::element_of<T>(), dims, 0.0});
+  }
+  std::vector<Call> calls_;
   void write_xdmf(const std::filesystem::path& xdmf) const;
   std::filesystem::path h5_;
   io::h5::Writer file_;

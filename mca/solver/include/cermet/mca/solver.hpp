@@ -61,6 +61,7 @@ const char* to_string(Phase p);
 
 struct LatticeRuns;
 class Wavefront;
+class StateStream;
 
 class Solver {
  public:
@@ -100,6 +101,12 @@ class Solver {
   /// Rebuilds the cell-list contacts and rigid-body candidates now (normally done when something
   /// moved more than half the skin); public for the cell-list-vs-brute-force test.
   void rebuild_neighbour_lists() { rebuild_contacts(); }
+
+  /// Saves or loads (state_stream.hpp) what the solver carries from one step to the next beside
+  /// the model's arrays: time, step count, energy ledger, break record, neighbour-list bookkeeping
+  /// and the grips' last forces (docs/theory/checkpoint-restart.md). Loading requires a solver
+  /// built from the same scene (the checkpoint checks it).
+  void checkpoint_state(StateStream& stream);
 
  private:
   template <class Flags>

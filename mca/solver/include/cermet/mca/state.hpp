@@ -66,6 +66,66 @@ struct AutomatonArrays {
 
   std::size_t size() const { return ref_x.size(); }
   void resize(std::size_t n);
+
+  /// Calls f(name, vector, initial value) for every per-automaton array (not the adjacency, which
+  /// build_model makes): the one list that resize(), the memory figure and the checkpoint use.
+  template <class F>
+  void for_each_field(F&& f) {
+    for_each_field_of(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    for_each_field_of(*this, f);
+  }
+
+ private:
+  template <class Self, class F>
+  static void for_each_field_of(Self& a, F& f) {
+    f("ref_x", a.ref_x, 0.0);
+    f("ref_y", a.ref_y, 0.0);
+    f("ux", a.ux, 0.0);
+    f("uy", a.uy, 0.0);
+    f("vx", a.vx, 0.0);
+    f("vy", a.vy, 0.0);
+    f("omega", a.omega, 0.0);
+    f("theta", a.theta, 0.0);
+    f("dx_step", a.dx_step, 0.0);
+    f("dy_step", a.dy_step, 0.0);
+    f("dtheta_step", a.dtheta_step, 0.0);
+    f("fx", a.fx, 0.0);
+    f("fy", a.fy, 0.0);
+    f("torque", a.torque, 0.0);
+    f("mass", a.mass, 0.0);
+    f("inv_mass", a.inv_mass, 0.0);
+    f("inv_inertia", a.inv_inertia, 0.0);
+    f("material", a.material, std::uint16_t(0));
+    f("shear_Pa", a.shear_Pa, 0.0);
+    f("inv_shear_Pa", a.inv_shear_Pa, 0.0);
+    f("mean_coupling", a.mean_coupling, 0.0);
+    f("mean_factor", a.mean_factor, 0.0);
+    f("phase", a.phase, std::uint8_t(0));
+    f("tic_fraction", a.tic_fraction, 0.0f);
+    f("particle", a.particle, std::int32_t(-1));
+    f("motion", a.motion, std::uint8_t(kFree));
+    f("prescribed_vx", a.prescribed_vx, 0.0);
+    f("prescribed_vy", a.prescribed_vy, 0.0);
+    f("group", a.group, std::uint8_t(0));
+    f("sxx", a.sxx, 0.0);
+    f("syy", a.syy, 0.0);
+    f("sxy", a.sxy, 0.0);
+    f("szz", a.szz, 0.0);
+    f("mean_stress", a.mean_stress, 0.0);
+    f("eq_plastic_strain", a.eq_plastic_strain, 0.0);
+    f("mean_increment", a.mean_increment, 0.0);
+    f("ret_centre", a.ret_centre, 0.0);
+    f("ret_centre_scale", a.ret_centre_scale, 1.0);
+    f("ret_dev_scale", a.ret_dev_scale, 1.0);
+    f("yielded", a.yielded, std::uint8_t(0));
+    f("broken_bonds", a.broken_bonds, std::uint16_t(0));
+    f("failed", a.failed, std::uint8_t(0));
+    f("plastic_work", a.plastic_work, 0.0);
+    f("damping_work", a.damping_work, 0.0);
+  }
 };
 
 inline constexpr std::uint32_t kSlotIsJ = 0x80000000u;
@@ -92,6 +152,43 @@ struct PairArrays {
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n);
+
+  /// Calls f(name, vector, initial value) for every per-pair array: the one list of resize(), the
+  /// memory figure and the checkpoint.
+  template <class F>
+  void for_each_field(F&& f) {
+    for_each_field_of(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    for_each_field_of(*this, f);
+  }
+
+ private:
+  template <class Self, class F>
+  static void for_each_field_of(Self& p, F& f) {
+    f("i", p.i, std::uint32_t(0));
+    f("j", p.j, std::uint32_t(0));
+    f("q_i", p.q_i, 0.0);
+    f("q_j", p.q_j, 0.0);
+    f("sigma", p.sigma, 0.0);
+    f("tau", p.tau, 0.0);
+    f("nx", p.nx, 0.0);
+    f("ny", p.ny, 0.0);
+    f("dl", p.dl, 0.0);
+    f("deps_i", p.deps_i, 0.0);
+    f("deps_j", p.deps_j, 0.0);
+    f("compressive_strength_Pa", p.compressive_strength_Pa, 0.0);
+    f("strength_ratio", p.strength_ratio, 0.0);
+    f("contact_gap_m", p.contact_gap_m, 0.0);
+    f("state", p.state, std::uint8_t(0));
+    f("type", p.type, std::uint8_t(0));
+    f("slip_work", p.slip_work, 0.0);
+    f("fx", p.fx, 0.0);
+    f("fy", p.fy, 0.0);
+    f("torque_i", p.torque_i, 0.0);
+    f("torque_j", p.torque_j, 0.0);
+  }
 };
 
 /// Unlinked contacts between automata that are not lattice neighbours, found by the cell list.
@@ -103,6 +200,29 @@ struct ContactArrays {
   std::vector<std::uint32_t> slot_begin, slots;  ///< per automaton CSR, top bit = is j
 
   std::size_t size() const { return i.size(); }
+  /// Calls f(name, vector) for every array: the list of the memory figure and the checkpoint.
+  template <class F>
+  void for_each_field(F&& f) {
+    for_each_field_of(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    for_each_field_of(*this, f);
+  }
+
+ private:
+  template <class Self, class F>
+  static void for_each_field_of(Self& c, F& f) {
+    f("i", c.i);
+    f("j", c.j);
+    f("tau", c.tau);
+    f("fx", c.fx);
+    f("fy", c.fy);
+    f("torque", c.torque);
+    f("energy", c.energy);
+    f("slot_begin", c.slot_begin);
+    f("slots", c.slots);
+  }
 };
 
 }  // namespace cermet::mca
