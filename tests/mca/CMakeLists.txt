@@ -48,3 +48,13 @@ cermet_add_gtest(test_mca_lattice
   LIBS cermet_mca cermet::hdf5
   LABELS mca cli)
 add_dependencies(test_mca_lattice cermet-mca)
+
+# Checkpoint and restart: a run stopped at step k (or by SIGTERM) and continued with --restart
+# writes the uninterrupted run's files byte for byte (bending through breaks on 1 and 2 threads,
+# uniaxial); checkpoints of another scene, build or format are refused (exit 2).
+cermet_add_gtest(test_mca_checkpoint
+  SOURCES test_checkpoint.cpp
+  LIBS cermet_mca cermet::hdf5
+  LABELS mca cli
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+add_dependencies(test_mca_checkpoint cermet-mca)
