@@ -88,7 +88,8 @@ int run(const cli::CommonOptions& opts, const io::Parameters& p, const po::varia
   try {
     mca::run_scene(p, opts.out, ro);
   } catch (const mca::RunInterrupted& e) {
-    std::fprintf(stderr, "cermet-mca: %s\n", e.what());
+    std::fprintf(stderr, "cermet-mca: %s; continue with --restart %s\n", e.what(),
+                 e.file().c_str());
     return mca::kExitCheckpointed;
   }
   if (!opts.quiet)

@@ -29,6 +29,7 @@
 #include "cermet/io/progress.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/run_scene.hpp"
 #include "cermet/mixture/material_law.hpp"
 #include "cli/cli.hpp"
@@ -790,6 +791,11 @@ int main(int argc, char** argv) {
       // Every rank fails alike on bad input; rank 0 alone says so.
       if (ctx.mpi->rank() != 0) return io::kExitInputError;
       throw;
+    } catch (const mca::RunInterrupted& e) {
+      // A signal stopped the run in progress after its checkpoint: the same command again reuses
+      // the complete runs and resumes this one.
+      std::fprintf(stderr, "cermet-study: %s; rerun the same command to resume\n", e.what());
+      return mca::kExitCheckpointed;
     }
   };
   return cli::run_program(program, int(args.size()) - 1, args.data());

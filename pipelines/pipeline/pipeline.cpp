@@ -507,7 +507,24 @@ StagePlan Driver::plan_report() {
 json Driver::execute(const std::string& stage, const StagePlan& plan, const std::string& hash) {
   const StageStore store(out_, stage);
   const auto start = Clock::now();
+  // An MCA run a signal stopped left its checkpoint in its folder: it is kept through the reset
+  // (moved beside the stage and back), and cermet-mca --resume continues from it — or, when the
+  // stage's inputs changed since, refuses it and starts afresh.
+  std::vector<std::pair<fs::path, fs::path>> kept;  // (checkpoint, parked)
+  for (const auto& r : plan.runs) {
+    const fs::path checkpoint = run_dir(stage, r.name) / "checkpoint.h5";
+    std::error_code ec;
+    if (r.program != "cermet-mca" || !fs::is_regular_file(checkpoint, ec)) continue;
+    const fs::path parked = out_ / ("." + stage + "_" + r.name + ".checkpoint.h5");
+    fs::rename(checkpoint, parked, ec);
+    if (!ec) kept.emplace_back(checkpoint, parked);
+  }
   store.reset();
+  for (const auto& [checkpoint, parked] : kept) {
+    std::error_code ec;
+    fs::create_directories(checkpoint.parent_path(), ec);
+    fs::rename(parked, checkpoint, ec);
+  }
   const fs::path scenes = store.dir() / "scenes", logs = store.dir() / "logs";
   std::vector<Job> jobs;
   json runs = json::array();
@@ -521,6 +538,7 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
     j.program = bin_dir_ / r.program;
     j.args = {"--scene", scene.string(), "--out", run_dir(stage, r.name).string(), "--threads",
               "1"};
+    if (r.program == "cermet-mca") j.args.push_back("--resume");
     j.log = logs / (r.name + ".log");
     j.prepare = r.prepare;
     jobs.push_back(j);

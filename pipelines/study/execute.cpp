@@ -12,6 +12,7 @@
 #include "cermet/io/errors.hpp"
 #include "cermet/io/progress.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/parameters.hpp"
 #include "cermet/mca/run_scene.hpp"
 #include "cermet/mixture/material_law.hpp"
@@ -28,15 +29,20 @@ SceneRunner scene_runner(const io::Parameters&, bool write_snapshots) {
     ro.quiet = true;  // one line per finished run is the study's progress, not the run's own
     ro.threads = threads;
     ro.write_snapshots = write_snapshots;
+    // An incomplete run with a checkpoint (a study stopped by a signal) continues from it; one
+    // whose checkpoint another build or scene wrote starts afresh.
+    ro.resume = true;
     return mca::run_scene(p, dir, ro);
   };
 }
 
 std::string inputs_fingerprint(const json& inputs) {
   json values = json::object();
-  for (const auto& [section, keys] : inputs.items())
+  for (const auto& [section, keys] : inputs.items()) {
+    if (section == "checkpoint") continue;  // how often a run checkpoints changes no result
     for (const auto& [key, entry] : keys.items())
       values[section][key] = entry.contains("value") ? entry["value"] : entry;
+  }
   return values.dump();
 }
 
@@ -149,6 +155,20 @@ std::string short_results(const json& summary) {
   return buf;
 }
 
+/// Empties a run folder except the run's checkpoint file (when it lies inside it).
+void clear_run_folder_but_checkpoint(const fs::path& dir, const io::Parameters& params) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  const fs::path checkpoint =
+      mca::checkpoint_file(mca::read_checkpoint_parameters(params), dir).lexically_normal();
+  if (!fs::exists(checkpoint, ec)) {
+    fs::remove_all(dir, ec);
+    return;
+  }
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().lexically_normal() != checkpoint) fs::remove_all(e.path(), ec);
+}
+
 }  // namespace
 
 std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::path& out_dir,
@@ -199,12 +219,14 @@ std::vector<json> execute_plan(const std::vector<PlannedRun>& plan, const fs::pa
     const bool reused = !summary.is_null();
     std::string status = "complete", error, kind;
     if (!reused) {
-      std::error_code ec;
       // A folder here holds an incomplete run or one with other inputs: it is this study's own
-      // scratch, and leftovers of another scene must not mix with the new run's files.
-      if (fs::exists(dir, ec)) fs::remove_all(dir, ec);
+      // scratch, and leftovers of another scene must not mix with the new run's files. Its
+      // checkpoint stays: the run resumes from it when it was written for these inputs.
+      clear_run_folder_but_checkpoint(dir, run.params);
       try {
         summary = scene_runner(run.params, opt.write_snapshots)(run.params, dir, opt.threads);
+      } catch (const mca::RunInterrupted&) {
+        throw;  // a signal stops the study; rerunning it resumes this run
       } catch (const io::InputError& e) {
         status = "failed", kind = "input", error = e.what();
       } catch (const io::NumericalError& e) {

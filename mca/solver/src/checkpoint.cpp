@@ -71,7 +71,7 @@ std::string checkpoint_scene_text(const io::Parameters& p) {
 
 RunInterrupted::RunInterrupted(const fs::path& file, long step, const std::string& cause)
     : std::runtime_error(cause + ": checkpoint of step " + std::to_string(step) + " written to " +
-                         file.string() + "; continue with --restart " + file.string()),
+                         file.string()),
       file_(file),
       step_(step) {}
 
