@@ -13,6 +13,7 @@
 #include <cstdio>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cli/cli.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -26,7 +27,13 @@ int run(const cli::CommonOptions& opts, const io::Parameters& params, const po::
   o.out = opts.out;
   o.threads = opts.threads;
   o.quiet = opts.quiet;
-  const nlohmann::json summary = pipeline::run_pipeline(params, o);
+  nlohmann::json summary;
+  try {
+    summary = pipeline::run_pipeline(params, o);
+  } catch (const pipeline::StageInterrupted& e) {
+    std::fprintf(stderr, "cermet-pipeline: %s\n", e.what());
+    return mca::kExitCheckpointed;
+  }
   std::size_t failed = 0, checks = 0;
   for (const auto& c : summary.value("checks", nlohmann::json::array())) {
     ++checks;

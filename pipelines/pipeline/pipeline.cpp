@@ -12,6 +12,7 @@
 #include "cermet/io/input_file.hpp"
 #include "cermet/io/staged_output.hpp"
 #include "cermet/io/summary.hpp"
+#include "cermet/mca/checkpoint.hpp"
 #include "cermet/mca/run_scene.hpp"
 #include "cermet/mixture/area_fractions.hpp"
 #include "cermet/mixture/material_law.hpp"
@@ -557,6 +558,8 @@ json Driver::execute(const std::string& stage, const StagePlan& plan, const std:
       if (res.exit_code == 0) continue;
       const std::string what = stage + "/" + res.name + ": " + res.last_error_line + " (log " +
                                (logs / (res.name + ".log")).string() + ")";
+      if (res.exit_code == mca::kExitCheckpointed)
+        throw StageInterrupted(what + "; run the same command again to continue it");
       if (res.exit_code == io::kExitInputError) throw io::InputError(what);
       if (res.exit_code == io::kExitNumericalError) throw io::NumericalError(what);
       if (res.exit_code == io::kExitOutputError) throw io::OutputError(what);

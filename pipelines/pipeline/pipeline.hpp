@@ -14,6 +14,7 @@
 // cermet-fe (pipeline/jobs.hpp), each with the scene file it leaves in OUT/<stage>/scenes; the
 // mixture, comparison and report stages run in-process.
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -33,9 +34,16 @@ struct PipelineOptions {
   std::filesystem::path bin_dir;
 };
 
+/// A stage's cermet-mca run wrote its checkpoint and stopped (its exit code 75:
+/// checkpoint.stop_at_step): the same command again continues it from there.
+class StageInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs the stages the scene lists and returns the pipeline's summary (also written to
-/// OUT/summary.json, last). Throws io::InputError (a bad scene, or a run that reported one) and
-/// io::NumericalError (a run that ended with exit code 3).
+/// OUT/summary.json, last). Throws io::InputError (a bad scene, or a run that reported one),
+/// io::NumericalError (a run that ended with exit code 3) and StageInterrupted.
 nlohmann::json run_pipeline(const io::Parameters& params, const PipelineOptions& options);
 
 }  // namespace cermet::pipeline

@@ -78,6 +78,15 @@ set_tests_properties(cross_pipeline_reuse PROPERTIES FIXTURES_REQUIRED cross_out
 # (the list is built with the checks, so that a renamed check cannot race it).
 set_tests_properties(cross_pipeline_reuse PROPERTIES DEPENDS "${_check_tests}")
 
+# Resume: an MCA run stopped at its checkpoint (exit 75) continues on the next pipeline run, and
+# its outputs are the uninterrupted pipeline's byte for byte (the tiny scene: seconds).
+add_test(NAME cross_pipeline_resume
+  COMMAND ${CMAKE_COMMAND} -DPIPELINE=${_pipeline}
+          -DSCENE=${PROJECT_SOURCE_DIR}/data/scenes/study_tiny.ini
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_resume
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/resume.cmake)
+set_tests_properties(cross_pipeline_resume PROPERTIES LABELS "cross;pipeline" TIMEOUT 300)
+
 # Bad input stops before any stage runs: exit 2, one line naming the key, nothing written.
 cermet_add_cli_test(pipeline_unknown_stage EXPECT_EXIT 2
   COMMAND ${_pipeline} --quiet --scene ${_scene} --set pipeline.stages=mca,fea

@@ -137,6 +137,36 @@ TEST(StudySweepCli, ReusesCompleteRunsWithTheSameInputsAndSaysSo) {
   EXPECT_FALSE(read_json(out / "summary.json")["runs"][0]["reused"].get<bool>());
 }
 
+TEST(StudySweepCli, AStoppedStudyResumesItsRunFromTheCheckpoint) {
+  // checkpoint.stop_at_step stops the first run as a SIGTERM would: exit 75, its checkpoint in
+  // its folder. The same sweep again (without the key, which is no input of the results) resumes
+  // that run and runs the other: the tables equal an uninterrupted study's but the wall times.
+  const std::string sweep = kBin.string() + " sweep --quiet --no-plots --scene " + kTiny +
+                            " --vary interface.strength_ratio=0.5,1.0 --out ";
+  const fs::path ref = scratch("study_resume_ref"), out = scratch("study_resume");
+  ASSERT_EQ(run_command(sweep + ref.string(), "resume_ref").exit_code, 0);
+  const auto stopped =
+      run_command(sweep + out.string() + " --set checkpoint.stop_at_step=1500", "resume_stop");
+  EXPECT_EQ(stopped.exit_code, 75) << joined(stopped.stderr_lines);
+  EXPECT_NE(joined(stopped.stderr_lines).find("rerun the same command to resume"),
+            std::string::npos)
+      << joined(stopped.stderr_lines);
+  const fs::path first = out / "runs" / "000_strength_ratio-0.5_s1";
+  EXPECT_TRUE(fs::exists(first / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(first / "summary.json"));
+  const auto resumed = run_command(sweep + out.string(), "resume_again");
+  ASSERT_EQ(resumed.exit_code, 0) << joined(resumed.stderr_lines);
+  EXPECT_FALSE(fs::exists(first / "checkpoint.h5"));  // complete: removed
+  for (const char* table : {"sweep.csv", "sweep_stats.csv"})
+    EXPECT_EQ(without_columns(ref / table, "wall_time_s"),
+              without_columns(out / table, "wall_time_s"))
+        << table;
+  for (const char* run : {"000_strength_ratio-0.5_s1", "001_strength_ratio-1.0_s1"})
+    for (const char* file : {"series.csv", "breaks.csv"})
+      EXPECT_EQ(read_file(ref / "runs" / run / file), read_file(out / "runs" / run / file))
+          << run << "/" << file;
+}
+
 TEST(StudySweepCli, WideAndNarrowInterfacesAsStringValues) {
   const fs::path out = scratch("study_kind");
   const auto r =
