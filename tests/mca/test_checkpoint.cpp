@@ -236,6 +236,15 @@ TEST(McaCheckpoint, CheckpointsOfAnotherSceneBuildOrFormatAreRefused) {
   expect_refused(uniaxial_scene(), other_build, "another build (0.0.1+0000000", "build");
   // A missing file.
   expect_refused(uniaxial_scene(), scratch("ckpt_missing.h5"), "ckpt_missing.h5", "missing");
+  // A checkpoint file that is a folder is a bad key (before the run starts).
+  const auto folder = run(kBin,
+                          uniaxial_scene() + " --set checkpoint.file=" + dir.string() + " --out " +
+                              scratch("ckpt_folder").string(),
+                          "ckpt_folder");
+  EXPECT_EQ(folder.exit_code, 2);
+  ASSERT_EQ(folder.stderr_lines.size(), 1u);
+  EXPECT_NE(folder.stderr_lines[0].find("checkpoint.file"), std::string::npos)
+      << folder.stderr_lines[0];
 }
 
 }  // namespace

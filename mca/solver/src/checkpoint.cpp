@@ -52,7 +52,12 @@ CheckpointSettings read_checkpoint_parameters(const io::Parameters& p) {
   CheckpointSettings c;
   c.every_steps = p.integer("checkpoint.every_steps");
   c.every_minutes = p.real("checkpoint.every_minutes");
-  if (p.has("checkpoint.file")) c.file = p.path("checkpoint.file");
+  if (p.has("checkpoint.file")) {
+    c.file = p.path("checkpoint.file");
+    std::error_code ec;
+    if (c.file.filename().empty() || fs::is_directory(c.file, ec))
+      p.fail("checkpoint.file", "is a folder", "a file name (its folder is created if needed)");
+  }
   c.stop_at_step = p.integer("checkpoint.stop_at_step");
   return c;
 }
@@ -230,9 +235,9 @@ CheckpointWriteReport write_checkpoint(const fs::path& file, const CheckpointIde
                                        const StateStream& driver, const io::StagedOutput& out) {
   const auto start = std::chrono::steady_clock::now();
   Model& m = solver.model();
-  if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
   const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".writing");
   try {
+    if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
     io::h5::Writer w(tmp);
     w.attribute("/", "format", std::string(kFormat));
     w.attribute("/", "format_version", kCheckpointFormatVersion);
@@ -279,6 +284,10 @@ CheckpointWriteReport write_checkpoint(const fs::path& file, const CheckpointIde
     sync_path(tmp);
     fs::rename(tmp, file);
     sync_path(file.parent_path().empty() ? fs::path(".") : file.parent_path());
+  } catch (const fs::filesystem_error& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw io::OutputError(io::output_message(file, "the checkpoint") + ": " + e.code().message());
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
