@@ -108,7 +108,6 @@ StopSignals::~StopSignals() {
 }
 
 int StopSignals::pending() { return g_stop_signal; }
-void StopSignals::raise_for_test(int signal) { g_stop_signal = signal; }
 
 // ------------------------------------------------------------------------------ the file -------
 

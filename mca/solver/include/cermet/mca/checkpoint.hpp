@@ -76,8 +76,6 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
   /// The signal received (SIGTERM, SIGINT), or 0.
   static int pending();
-  /// For tests: as if `signal` had arrived.
-  static void raise_for_test(int signal);
 
  private:
   struct Saved;
