@@ -233,7 +233,7 @@ TEST(McaCheckpoint, CheckpointsOfAnotherSceneBuildOrFormatAreRefused) {
   fake(other_build, "cermet-mca checkpoint", 1, "0.0.1+0000000");
   expect_refused(uniaxial_scene(), other_kind, "not a cermet-mca checkpoint", "kind");
   expect_refused(uniaxial_scene(), other_format, "format version 99", "format");
-  expect_refused(uniaxial_scene(), other_build, "another build (0.0.1+0000000", "build");
+  expect_refused(uniaxial_scene(), other_build, "another build, 0.0.1+0000000", "build");
   // A missing file.
   expect_refused(uniaxial_scene(), scratch("ckpt_missing.h5"), "ckpt_missing.h5", "missing");
   // A checkpoint file that is a folder is a bad key (before the run starts).

@@ -321,8 +321,7 @@ StateStream read_checkpoint(const fs::path& file, const CheckpointIdentity& iden
     refuse("checkpoint format version " + std::to_string(version) + ", this program reads " +
            std::to_string(kCheckpointFormatVersion));
   if (text("build") != build_id())
-    refuse("written by another build (" + text("build") + "; this is " + build_id() +
-           "): a restart must run the program that wrote the checkpoint");
+    refuse("written by another build, " + text("build") + "; this is " + build_id());
   if (text("scene_fingerprint") != text_fingerprint(identity.scene_text)) {
     // The first key whose line differs.
     const auto bytes = in->read<std::uint8_t>("/scene", kMaxElements);

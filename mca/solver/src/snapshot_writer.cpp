@@ -19,8 +19,7 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   const std::size_t n = a.size();
   char name[64];
   std::snprintf(name, sizeof name, "snapshot_%04d", int(entries_.size()));
-  file_.create_group(name);
-  calls_.push_back({Call::Group, name, {}, io::h5::Element::F64, {}, 0.0});
+  group(name);
   const std::string g = std::string(name) + "/";
   // One point set of n automata with `components` values each.
   const auto write_points = [&](const char* field, const auto& values, std::size_t count,
@@ -82,11 +81,25 @@ void SnapshotWriter::write(const Solver& solver, const std::string& label) {
   const std::size_t nc = crack_type.size();
   write_points("crack_position_m", crack_xyz, nc, 3);
   write_points("crack_pair_type", crack_type, nc);
-  file_.attribute(name, "time_s", solver.time_s());
-  calls_.push_back({Call::Attribute, name, "time_s", io::h5::Element::F64, {}, solver.time_s()});
+  put_attribute(name, "time_s", solver.time_s());
+  flush();
+  entries_.push_back({name, label, solver.time_s(), n, nc});
+}
+
+void SnapshotWriter::group(const std::string& path) {
+  file_.create_group(path);
+  calls_.push_back({Call::Group, path, {}, io::h5::Element::F64, {}, 0.0});
+}
+
+void SnapshotWriter::put_attribute(const std::string& object, const std::string& name,
+                                   double value) {
+  file_.attribute(object, name, value);
+  calls_.push_back({Call::Attribute, object, name, io::h5::Element::F64, {}, value});
+}
+
+void SnapshotWriter::flush() {
   file_.flush();
   calls_.push_back({Call::Flush, {}, {}, io::h5::Element::F64, {}, 0.0});
-  entries_.push_back({name, label, solver.time_s(), n, nc});
 }
 
 void SnapshotWriter::Entry::checkpoint_state(StateStream& s) {

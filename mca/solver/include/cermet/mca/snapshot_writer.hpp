@@ -54,12 +54,16 @@ class SnapshotWriter {
     double value = 0;  ///< attribute value
     void checkpoint_state(StateStream& stream);
   };
+  // Every call on file_ goes through these, which record it (a restart repeats the record).
+  void group(const std::string& path);
   template <class T>
   void put(const std::string& path, const std::vector<T>& data,
            const std::vector<std::uint64_t>& dims) {
     file_.write(path, data, dims);
     calls_.push_back({Call::Dataset, path, {}, io::h5::element_of<T>(), dims, 0.0});
   }
+  void put_attribute(const std::string& object, const std::string& name, double value);
+  void flush();
   std::vector<Call> calls_;
   void write_xdmf(const std::filesystem::path& xdmf) const;
   std::filesystem::path h5_;
