@@ -3,7 +3,8 @@
 // SIGTERM) and continued with --restart writes the same files, byte for byte, as the run that was
 // never stopped — on a small composite bending beam that goes through bond breaks and contacts,
 // on 1 and 2 threads, and on the uniaxial scene. A checkpoint of another scene, build or format,
-// or a file that is not a checkpoint, is refused with one line naming the file and exit 2.
+// or a file that is not a checkpoint (or a truncated one), is refused with one line naming the
+// file and exit 2; a checkpoint write that fails leaves the previous checkpoint as it was.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +12,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -182,6 +184,62 @@ TEST(McaCheckpoint, SigtermWritesACheckpointAndTheRunContinuesBitwise) {
   const auto r = run(kBin, bending_scene() + " --resume --out " + out.string(), "ckpt_resume");
   ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.back());
   expect_same_run(bending_reference("sigterm"), out);
+}
+
+TEST(McaCheckpoint, AFailedOrTruncatedCheckpointIsNeverTakenForAValidOne) {
+  // A checkpoint write that fails halfway (the 40th checked HDF5 write of the run fails as a full
+  // disk would: past the initial snapshot's 19, inside the checkpoint's ~95) ends the run with
+  // exit 4 and leaves neither a checkpoint nor its temporary file.
+  const fs::path ref = scratch("ckpt_atomic_reference"), out = scratch("ckpt_atomic");
+  ASSERT_EQ(run(kBin, uniaxial_scene() + " --out " + ref.string(), "ckpt_atomic_ref").exit_code, 0);
+  ::setenv("CERMET_TEST_HDF5_FAIL_AFTER", "40", 1);
+  const auto failed =
+      run(kBin, uniaxial_scene() + " --set checkpoint.every_steps=300 --out " + out.string(),
+          "ckpt_atomic_fail");
+  ::unsetenv("CERMET_TEST_HDF5_FAIL_AFTER");
+  EXPECT_EQ(failed.exit_code, 4);
+  ASSERT_EQ(failed.stderr_lines.size(), 1u);
+  EXPECT_NE(failed.stderr_lines[0].find(".checkpoint.h5.writing"), std::string::npos)
+      << failed.stderr_lines[0];  // it failed inside the checkpoint
+  EXPECT_TRUE(empty_or_absent(out));
+  // The same failure while replacing an earlier checkpoint keeps the earlier one, which still
+  // continues the run bitwise.
+  ASSERT_EQ(run(kBin, uniaxial_scene() + " --set checkpoint.stop_at_step=300 --out " + out.string(),
+                "ckpt_atomic_first")
+                .exit_code,
+            kCheckpointed);
+  const std::string first = read_file(out / "checkpoint.h5");
+  ::setenv("CERMET_TEST_HDF5_FAIL_AFTER", "40", 1);
+  const auto replace = run(kBin,
+                           uniaxial_scene() + " --set checkpoint.every_steps=600 --restart " +
+                               (out / "checkpoint.h5").string() + " --out " + out.string(),
+                           "ckpt_atomic_replace");
+  ::unsetenv("CERMET_TEST_HDF5_FAIL_AFTER");
+  EXPECT_EQ(replace.exit_code, 4);
+  ASSERT_EQ(replace.stderr_lines.size(), 1u);
+  EXPECT_NE(replace.stderr_lines[0].find(".checkpoint.h5.writing"), std::string::npos)
+      << replace.stderr_lines[0];
+  EXPECT_TRUE(read_file(out / "checkpoint.h5") == first);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename(), "checkpoint.h5") << "left behind: " << e.path();
+  // A truncated copy (what a non-atomic write killed halfway would leave) is refused.
+  const fs::path cut = scratch("ckpt_truncated.h5");
+  std::ofstream(cut, std::ios::binary) << first.substr(0, first.size() / 2);
+  const auto refused = run(kBin,
+                           uniaxial_scene() + " --restart " + cut.string() + " --out " +
+                               scratch("ckpt_truncated_out").string(),
+                           "ckpt_truncated");
+  EXPECT_EQ(refused.exit_code, 2);
+  ASSERT_EQ(refused.stderr_lines.size(), 1u);
+  EXPECT_NE(refused.stderr_lines[0].find(cut.string()), std::string::npos)
+      << refused.stderr_lines[0];
+  const auto resumed = run(kBin,
+                           uniaxial_scene() + " --restart " + (out / "checkpoint.h5").string() +
+                               " --out " + out.string(),
+                           "ckpt_atomic_resume");
+  ASSERT_EQ(resumed.exit_code, 0) << (resumed.stderr_lines.empty() ? ""
+                                                                   : resumed.stderr_lines.back());
+  expect_same_run(ref, out);
 }
 
 /// A restart from `checkpoint` is refused: exit 2, one line naming the file and `reason`.
