@@ -356,6 +356,8 @@ void Solver::checkpoint_state(StateStream& s) {
   s.io(contact_slip_work_);
   s.io(grip_fx_);
   s.io(grip_fy_);
+  // Loading: whatever the solver derives from the model's arrays during the run (a set rebuilt
+  // when bonds break, say) must be rebuilt here from the loaded arrays, or saved above.
   const std::size_t n = model_.automaton_count();
   if (ux_at_rebuild_.size() != n || uy_at_rebuild_.size() != n ||
       grip_fx_.size() != prescribed_.size() || grip_fy_.size() != prescribed_.size())
