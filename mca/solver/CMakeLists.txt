@@ -2,6 +2,7 @@
 # fracture, contacts, rigid bodies, the time step and its observers.
 add_library(cermet_mca
   src/bending_gauges.cpp
+  src/boundary_stress.cpp
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp

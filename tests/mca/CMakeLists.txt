@@ -48,3 +48,9 @@ cermet_add_gtest(test_mca_lattice
   LIBS cermet_mca cermet::hdf5
   LABELS mca cli)
 add_dependencies(test_mca_lattice cermet-mca)
+
+# Automaton stresses at a curved free boundary: the first row around a hole against Kirsch/Lamé.
+cermet_add_gtest(test_mca_boundary_stress
+  SOURCES test_boundary_stress.cpp
+  LIBS cermet_mca
+  LABELS unit mca)

@@ -29,6 +29,10 @@ void declare_mca_parameters(io::ParameterSchema& s) {
   s.real("mca.energy_blowup_factor", 1.5, 1.0, 1e6, "",
          "Stop (exit 3) when kinetic + elastic energy exceeds this multiple of the energy put in",
          true);
+  s.choice("mca.boundary_stress", "face_corrected", {"face_corrected", "patch_fit"},
+           "Tensor of automata with a missing face (free surface, crack face) for the fracture "
+           "criterion and the outputs: their own faces corrected by A^-1, or a linear fit over the "
+           "interior automata within two links (docs/theory/boundary-stress.md)");
   s.integer("mca.seed", 1, 0, 4294967295L, "Seed of random choices in the scene");
   s.integer("output.series_points", 400, 10, 1000000, "Rows of series.csv over the run");
   s.integer("output.snapshots", 5, 0, 10000, "HDF5 snapshots over the run (0: final state only)");
@@ -45,6 +49,9 @@ RunConfig read_mca_parameters(const io::Parameters& p) {
   c.solver.friction_coefficient = p.real("mca.friction");
   c.solver.contact_skin = p.real("mca.contact_skin");
   c.solver.energy_blowup_factor = p.real("mca.energy_blowup_factor");
+  c.solver.boundary_stress = p.text("mca.boundary_stress") == "patch_fit"
+                                ? BoundaryStress::PatchFit
+                                : BoundaryStress::FaceCorrected;
   c.mass_scaling = read_mass_scaling(p);
   c.automaton_size_m = p.real("mca.automaton_size_um") * 1e-6;
   c.material_source = p.text("mca.material");
@@ -67,6 +74,8 @@ nlohmann::json to_json(const RunConfig& c) {
           {"effects", to_json(c.solver.effects)},
           {"damping_per_us", c.solver.damping_per_s * 1e-6},
           {"friction", c.solver.friction_coefficient},
+          {"boundary_stress",
+           c.solver.boundary_stress == BoundaryStress::PatchFit ? "patch_fit" : "face_corrected"},
           {"load_ramp_time_us", c.solver.load_ramp_time_s * 1e6}};
 }
 

@@ -289,6 +289,7 @@ Solver::Solver(Model& model, const SolverSettings& settings) : model_(model), se
   runs.zero_states.assign(longest, std::uint8_t(PairState::Linked));
   runs.needs_finish.assign(pairs.size(), 0);
   chunk_breaks_.resize(chunk_count_);
+  update_surface_set();
   chunk_move2_.assign(chunk_count_, 0.0);
   wavefront_ = std::make_unique<Wavefront>(
       std::vector<StageKind>{StageKind::Automaton, StageKind::Pair, StageKind::Automaton,
@@ -337,6 +338,7 @@ void Solver::refresh_tensors() {
   const auto& r = *runs_;
   stages::averaged_stress(face_stress_view(a, p, r), r.face.data(), r.face.data() + r.face.size(),
                           f);
+  fit_surface_stresses();
 }
 
 void Solver::run_steps(long count) {
@@ -569,7 +571,70 @@ void Solver::step_impl() {
                                         p.torque_i.data(),
                                         p.torque_j.data(),
                                         runs_->needs_finish.data(),
+                                        deferred_pair_.data(),
                                         S};
+  // A pair the bond kernel flagged (or a deferred bond that breaks after the sweep): the break
+  // record, then the compression-only contact of unlinked pairs.
+  const auto finish_pair = [&](std::size_t k, std::vector<BreakEvent>& events) {
+    const std::uint32_t i = p.i[k], j = p.j[k];
+    const KernelMaterial& mi = mat[a.material[i]];
+    const KernelMaterial& mj = mat[a.material[j]];
+    const double qi = p.q_i[k], qj = p.q_j[k];
+    double sg = p.sigma[k], tu = p.tau[k];
+    if (p.state[k] == std::uint8_t(PairState::Linked)) {
+      // The bond breaks (Drucker–Prager at its contact point, docs/theory/fracture.md §1).
+      BreakEvent ev;
+      ev.time_s = time_s_ + dt;
+      ev.pair = std::uint32_t(k);
+      ev.i = i;
+      ev.j = j;
+      ev.type = p.type[k];
+      ev.cause = BreakCause::DruckerPrager;
+      ev.sigma_Pa = sg;
+      ev.tau_Pa = tu;
+      events.push_back(ev);
+      p.state[k] = std::uint8_t(PairState::Unlinked);
+      const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
+      // Unstressed contact distance such that a compressed bond keeps its normal force.
+      p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
+      // The pair update wrote the slip of unlinked pairs only.
+      if (mu > 0)
+        p.dl[k] = stages::step_slip<Flags::rotation>(motion_view, std::uint32_t(k), i, j);
+    }
+    sg = 0.0;
+    tu = 0.0;
+    if (contact) {
+      // Compression only, from the geometry (the q's are frozen once unlinked).
+      const double Dx = (a.ref_x[j] - a.ref_x[i]) + (a.ux[j] - a.ux[i]);
+      const double Dy = (a.ref_y[j] - a.ref_y[i]) + (a.uy[j] - a.uy[i]);
+      const double dist = std::sqrt(Dx * Dx + Dy * Dy);
+      const double r0 = p.contact_gap_m[k];
+      const double gap = dist - r0;
+      if (gap < 0) {
+        const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
+        sg = mc * gap / r0;
+        if (mu > 0) {
+          const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
+          const double trial = p.tau[k] + 2.0 * g * p.dl[k] / r0;
+          const double cap = mu * std::abs(sg);
+          tu = std::clamp(trial, -cap, cap);
+          // Slip work S·|τ|·|Δs|, Δs = (τ_trial − τ)·r0/(2g) the slip beyond the tangential
+          // spring (docs/theory/plastic-dissipation.md §4).
+          if (tu != trial)
+            p.slip_work[k] += S * std::abs(tu) * std::abs(trial - tu) * r0 / (2.0 * g);
+        }
+      }
+    }
+    p.sigma[k] = sg;
+    p.tau[k] = tu;
+    const double nx = p.nx[k], ny = p.ny[k];
+    p.fx[k] = S * (sg * nx - tu * ny);
+    p.fy[k] = S * (sg * ny + tu * nx);
+    if constexpr (Flags::rotation) {
+      p.torque_i[k] = qi * S * tu;
+      p.torque_j[k] = qj * S * tu;
+    }
+  };
   const auto stage_bond_forces = [&](std::size_t chunk) {
     const auto [first, last] = runs.pair_runs(chunk);
     stages::linked_bond_forces<Flags::plastic, Flags::fracture, Flags::rotation,
@@ -578,67 +643,8 @@ void Solver::step_impl() {
     auto& events = chunk_breaks_[chunk];
     events.clear();
     const std::uint8_t* const finish = runs.needs_finish.data();
-    for (std::size_t k = b; k < e; ++k) {
-      if (!finish[k]) continue;
-      const std::uint32_t i = p.i[k], j = p.j[k];
-      const KernelMaterial& mi = mat[a.material[i]];
-      const KernelMaterial& mj = mat[a.material[j]];
-      const double qi = p.q_i[k], qj = p.q_j[k];
-      double sg = p.sigma[k], tu = p.tau[k];
-      if (p.state[k] == std::uint8_t(PairState::Linked)) {
-        // The bond breaks (Drucker–Prager at its contact point, docs/theory/fracture.md §1).
-        BreakEvent ev;
-        ev.time_s = time_s_ + dt;
-        ev.pair = std::uint32_t(k);
-        ev.i = i;
-        ev.j = j;
-        ev.type = p.type[k];
-        ev.cause = BreakCause::DruckerPrager;
-        ev.sigma_Pa = sg;
-        ev.tau_Pa = tu;
-        events.push_back(ev);
-        p.state[k] = std::uint8_t(PairState::Unlinked);
-        const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
-        // Unstressed contact distance such that a compressed bond keeps its normal force.
-        p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
-        // The pair update wrote the slip of unlinked pairs only.
-        if (mu > 0)
-          p.dl[k] = stages::step_slip<Flags::rotation>(motion_view, std::uint32_t(k), i, j);
-      }
-      sg = 0.0;
-      tu = 0.0;
-      if (contact) {
-        // Compression only, from the geometry (the q's are frozen once unlinked).
-        const double Dx = (a.ref_x[j] - a.ref_x[i]) + (a.ux[j] - a.ux[i]);
-        const double Dy = (a.ref_y[j] - a.ref_y[i]) + (a.uy[j] - a.uy[i]);
-        const double dist = std::sqrt(Dx * Dx + Dy * Dy);
-        const double r0 = p.contact_gap_m[k];
-        const double gap = dist - r0;
-        if (gap < 0) {
-          const double mc = harmonic(mi.contact_modulus_Pa, mj.contact_modulus_Pa);
-          sg = mc * gap / r0;
-          if (mu > 0) {
-            const double g = harmonic(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
-            const double trial = p.tau[k] + 2.0 * g * p.dl[k] / r0;
-            const double cap = mu * std::abs(sg);
-            tu = std::clamp(trial, -cap, cap);
-            // Slip work S·|τ|·|Δs|, Δs = (τ_trial − τ)·r0/(2g) the slip beyond the tangential
-            // spring (docs/theory/plastic-dissipation.md §4).
-            if (tu != trial)
-              p.slip_work[k] += S * std::abs(tu) * std::abs(trial - tu) * r0 / (2.0 * g);
-          }
-        }
-      }
-      p.sigma[k] = sg;
-      p.tau[k] = tu;
-      const double nx = p.nx[k], ny = p.ny[k];
-      p.fx[k] = S * (sg * nx - tu * ny);
-      p.fy[k] = S * (sg * ny + tu * nx);
-      if constexpr (Flags::rotation) {
-        p.torque_i[k] = qi * S * tu;
-        p.torque_j[k] = qj * S * tu;
-      }
-    }
+    for (std::size_t k = b; k < e; ++k)
+      if (finish[k]) finish_pair(k, events);
   };
 
   // -- the fused sweep: drift → kinematics → mean stress → pair update → automata → bond forces,
@@ -661,6 +667,26 @@ void Solver::step_impl() {
     for (std::size_t t = 0; t < stage_s_.size(); ++t)
       phase_s_[int(kStagePhase[t % 6])] += busy > 0 ? wall * stage_s_[t] / busy : 0.0;
   }
+  // -- mca.boundary_stress = patch_fit: the surface automata's tensors, then the fracture test
+  // of the bonds that touch them (serial, in pair order; docs/theory/boundary-stress.md §4) ----
+  if (!surface_automata_.empty()) {
+    PhaseTimer timer(phase_s_[int(Phase::Fracture)]);
+    fit_surface_stresses();
+    if constexpr (Flags::fracture) {
+      auto& events = chunk_breaks_.back();
+      for (const std::uint32_t k : deferred_pairs_) {
+        if (p.state[k] != std::uint8_t(PairState::Linked)) continue;
+        const std::uint32_t i = p.i[k], j = p.j[k];
+        const double f = p.q_i[k] / (p.q_i[k] + p.q_j[k]);
+        const mixture::PlaneStress3 c{
+            a.sxx[i] + (a.sxx[j] - a.sxx[i]) * f, a.syy[i] + (a.syy[j] - a.syy[i]) * f,
+            a.sxy[i] + (a.sxy[j] - a.sxy[i]) * f,
+            Flags::plane_strain ? a.szz[i] + (a.szz[j] - a.szz[i]) * f : 0.0};
+        if (mixture::drucker_prager_exceeded(c, p.strength_ratio[k], p.compressive_strength_Pa[k]))
+          finish_pair(k, events);
+      }
+    }
+  }
   // -- fracture bookkeeping (serial, few events, in pair order) --------------------------------
   if constexpr (Flags::fracture || Flags::plastic) {
     PhaseTimer timer(phase_s_[int(Phase::Fracture)]);
@@ -673,7 +699,10 @@ void Solver::step_impl() {
                 return x.i != y.i ? x.i < y.i : x.j < y.j;
               });
     if constexpr (Flags::plastic && Flags::fracture) fail_automata_beyond_ultimate_strain();
-    if (breaks_.size() > first_new) apply_breaks(first_new);
+    if (breaks_.size() > first_new) {
+      apply_breaks(first_new);
+      update_surface_set();
+    }
   }
 
   // -- contacts between automata that were never lattice neighbours ----------------------------
@@ -886,6 +915,45 @@ void Solver::fail_automata_beyond_ultimate_strain() {
       p.sigma[k] = p.tau[k] = 0.0;
       p.fx[k] = p.fy[k] = p.torque_i[k] = p.torque_j[k] = 0.0;
     }
+  }
+}
+
+void Solver::update_surface_set() {
+  surface_automata_.clear();
+  deferred_pairs_.clear();
+  const auto& a = model_.automata;
+  const auto& p = model_.pairs;
+  deferred_pair_.assign(p.size(), 0);
+  if (settings_.boundary_stress != BoundaryStress::PatchFit) return;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (is_surface_automaton(a, p, i)) {
+      surface_automata_.push_back(std::uint32_t(i));
+      for (std::uint32_t s = a.slot_begin[i]; s < a.slot_begin[i + 1]; ++s)
+        deferred_pair_[a.slots[s] & kSlotIndexMask] = 1;
+    }
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (deferred_pair_[k] && p.state[k] == std::uint8_t(PairState::Linked))
+      deferred_pairs_.push_back(std::uint32_t(k));
+    else
+      deferred_pair_[k] = 0;
+  surface_stress_.resize(surface_automata_.size());
+}
+
+void Solver::fit_surface_stresses() {
+  auto& a = model_.automata;
+  const auto& p = model_.pairs;
+  const double f = model_.geometry().contact_length_m() / model_.geometry().area_m2();
+  // All fits first: each reads the faces of its patch, none the tensors it overwrites.
+  for (std::size_t n = 0; n < surface_automata_.size(); ++n) {
+    const std::uint32_t i = surface_automata_[n];
+    surface_stress_[n] = {a.sxx[i], a.syy[i], a.sxy[i]};  // kept where the fit is undefined
+    patch_fit_stress(a, p, i, f, surface_stress_[n]);
+  }
+  for (std::size_t n = 0; n < surface_automata_.size(); ++n) {
+    const std::uint32_t i = surface_automata_[n];
+    a.sxx[i] = surface_stress_[n].xx;
+    a.syy[i] = surface_stress_[n].yy;
+    a.sxy[i] = surface_stress_[n].xy;
   }
 }
 

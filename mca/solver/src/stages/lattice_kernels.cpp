@@ -325,6 +325,7 @@ void linked_bond_forces(const BondForceView& v, const PairRun* first, const Pair
     double* __restrict tq_i = v.torque_i + k0;
     double* __restrict tq_j = v.torque_j + k0;
     std::uint8_t* __restrict finish = v.needs_finish + k0;
+    const std::uint8_t* __restrict deferred = v.deferred_fracture + k0;
 #pragma GCC ivdep
     for (std::uint32_t t = 0; t < len; ++t) {
       const bool linked = state[t] == kLinked;
@@ -358,7 +359,7 @@ void linked_bond_forces(const BondForceView& v, const PairRun* first, const Pair
                                       syy_i[t] + (syy_j[t] - syy_i[t]) * f,
                                       sxy_i[t] + (sxy_j[t] - sxy_i[t]) * f,
                                       PlaneStrain ? szz_i[t] + (szz_j[t] - szz_i[t]) * f : 0.0};
-        breaks = linked & mixture::drucker_prager_exceeded(c, ratio[t], sc[t]);
+        breaks = linked & (deferred[t] == 0) & mixture::drucker_prager_exceeded(c, ratio[t], sc[t]);
       }
       finish[t] = (!linked | breaks) ? 1 : 0;
       sigma[t] = sg;

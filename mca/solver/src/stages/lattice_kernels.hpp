@@ -82,6 +82,8 @@ struct BondForceView {
   double *sigma, *tau, *fx, *fy, *torque_i, *torque_j;
   /// 1 where the solver must finish the pair: unlinked (contact), or its bond breaks now.
   std::uint8_t* needs_finish;
+  /// 1 where the fracture test waits for the surface automata's patch fit (after the sweep).
+  const std::uint8_t* deferred_fracture;
   double contact_length_m;  ///< S
 };
 /// Forces of the linked bonds: each side's plastic correction combined in series, the

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cermet/mca/boundary_stress.hpp"
 #include "cermet/mca/effects.hpp"
 #include "cermet/mca/energy.hpp"
 #include "cermet/mca/fracture_record.hpp"
@@ -41,6 +42,9 @@ struct SolverSettings {
   /// Stop with io::NumericalError when kinetic + elastic energy exceeds this multiple of the
   /// energy put in (initial + external work) plus a floor: the signature of an instability.
   double energy_blowup_factor = 1.5;
+  /// The tensor of surface automata for the fracture criterion and the outputs
+  /// (docs/theory/boundary-stress.md §4); the dynamics (forces, return map) are the same for both.
+  BoundaryStress boundary_stress = BoundaryStress::FaceCorrected;
 };
 
 enum class Phase : int {
@@ -107,6 +111,11 @@ class Solver {
   void rebuild_contacts();
   void apply_breaks(std::size_t first_new);
   void fail_automata_beyond_ultimate_strain();
+  /// The automata with fewer than six linked faces and the linked pairs that touch them (whose
+  /// fracture test waits for the patch fit); rebuilt when bonds break.
+  void update_surface_set();
+  /// Overwrites the tensors of the surface automata with their patch fit (where it is defined).
+  void fit_surface_stresses();
 
   Model& model_;
   SolverSettings settings_;
@@ -136,6 +145,11 @@ class Solver {
   std::vector<std::uint32_t> prescribed_;  ///< automata with a prescribed component
   std::vector<double> grip_fx_, grip_fy_;  ///< their grip forces of the last step
   std::unique_ptr<LatticeRuns> runs_;      ///< unit-stride runs of each chunk
+  // mca.boundary_stress = patch_fit: surface automata, their fitted tensors, the pairs whose
+  // Drucker–Prager test runs after the sweep (deferred_pair_ flags them for the bond kernel).
+  std::vector<std::uint32_t> surface_automata_, deferred_pairs_;
+  std::vector<InPlaneStress> surface_stress_;
+  std::vector<std::uint8_t> deferred_pair_;
 };
 
 }  // namespace cermet::mca

@@ -1,0 +1,158 @@
+// Automaton stresses at a curved free boundary (docs/theory/boundary-stress.md): the first row of
+// automata around a traction-free hole against Kirsch's and Lamé's closed forms.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "cermet/mca/boundary_stress.hpp"
+#include "cermet/mca/solver.hpp"
+#include "hole_problem.hpp"
+
+using namespace cermet::mca;
+using cermet::mca::test_support::HoleProblem;
+
+namespace {
+
+void print(const char* name, int per_radius, const test_support::HoleErrors& e) {
+  std::printf(
+      "%-14s n/a=%2d first_row=%4d hoop max %.4f rms %.4f | radial max %.4f rms %.4f | rows 1-3 "
+      "%.4f %.4f %.4f | interior max %.4f (n=%d) a_eff/a=%.4f\n",
+      name, per_radius, e.first_row, e.hoop_max, e.hoop_rms, e.radial_max, e.radial_rms,
+      e.row_hoop_max[0], e.row_hoop_max[1], e.row_hoop_max[2], e.interior_max, e.interior,
+      e.a_eff_m / 3e-6);
+}
+
+test_support::HoleErrors hole(int per_radius, bool kirsch, BoundaryStress method) {
+  HoleProblem hp;
+  hp.per_radius = per_radius;
+  if (kirsch) hp.S2_Pa = 0;  // uniaxial remote tension: σ_θθ(a) from 3·S1 to −S1
+  hp.boundary_stress = method;
+  return hp.run();
+}
+
+// The reference itself: the closed-form displacement's strains, through Hooke's law, give the
+// closed-form stresses (finite differences with h = 1e-4·a: truncation ~1e-8, round-off ~1e-9 of
+// the stress scale; 1e-6 leaves room and still catches any wrong coefficient, which is O(1)).
+TEST(BoundaryStress, KirschDisplacementMatchesItsStresses) {
+  for (auto plane : {cermet::scene::PlaneModel::PlaneStress, cermet::scene::PlaneModel::PlaneStrain}) {
+    const double E = 210e9, nu = 0.3, G = E / (2 * (1 + nu)), a = 3e-6;
+    const bool ps = plane == cermet::scene::PlaneModel::PlaneStress;
+    const test_support::KirschField f{a, 10e6, -4e6, G, ps ? (3 - nu) / (1 + nu) : 3 - 4 * nu};
+    const double lam = ps ? 2 * G * nu / (1 - nu) : 2 * G * nu / (1 - 2 * nu), h = 1e-4 * a;
+    for (double r : {1.0 * a, 1.3 * a, 2.5 * a})
+      for (double th : {0.0, 0.4, 1.3, 2.9}) {
+        const double x = r * std::cos(th), y = r * std::sin(th);
+        const auto px = f.displacement(x + h, y), mx = f.displacement(x - h, y);
+        const auto py = f.displacement(x, y + h), my = f.displacement(x, y - h);
+        const double exx = (px[0] - mx[0]) / (2 * h), eyy = (py[1] - my[1]) / (2 * h);
+        const double exy = 0.5 * ((px[1] - mx[1]) + (py[0] - my[0])) / (2 * h);
+        const auto got = test_support::to_polar(2 * G * exx + lam * (exx + eyy),
+                                                2 * G * eyy + lam * (exx + eyy), 2 * G * exy, th);
+        const auto want = f.stress(r, th);
+        EXPECT_NEAR(got.rr, want.rr, 1e-6 * 10e6) << r << " " << th;
+        EXPECT_NEAR(got.tt, want.tt, 1e-6 * 10e6) << r << " " << th;
+        EXPECT_NEAR(got.rt, want.rt, 1e-6 * 10e6) << r << " " << th;
+      }
+  }
+}
+
+// The table of docs/theory/boundary-stress.md §2 and §5 (CERMET_BOUNDARY_MEASURE=1; ~1 min).
+TEST(BoundaryStress, Measure) {
+  if (!std::getenv("CERMET_BOUNDARY_MEASURE")) GTEST_SKIP() << "set CERMET_BOUNDARY_MEASURE";
+  for (int n : {5, 10, 20})
+    for (bool kirsch : {false, true})
+      for (auto m : {BoundaryStress::FaceCorrected, BoundaryStress::PatchFit}) {
+        char label[32];
+        std::snprintf(label, sizeof label, "%s/%s", kirsch ? "kirsch" : "lame",
+                      m == BoundaryStress::PatchFit ? "fit" : "face");
+        print(label, n, hole(n, kirsch, m));
+      }
+}
+
+// The patch fit is exact for a linear stress field: pair forces set from σ(x) at each contact
+// point give every surface automaton σ at its centre (round-off: 1e-10 of the scale).
+TEST(BoundaryStress, PatchFitIsExactForALinearField) {
+  HoleProblem hp;
+  hp.per_radius = 6;
+  hp.relax_transits = 0;
+  const auto x = hp.relax();
+  Model& m = *x.model;
+  auto& p = m.pairs;
+  const auto& a = m.automata;
+  const auto field = [](double px, double py) {
+    return InPlaneStress{3e6 + 2e11 * px - 1e11 * py, -1e6 + 0.5e11 * px + 3e11 * py,
+                         2e6 - 1.5e11 * px + 0.7e11 * py};
+  };
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::uint32_t i = p.i[k];
+    const double cx = a.ref_x[i] + a.ux[i] + p.q_i[k] * p.nx[k];
+    const double cy = a.ref_y[i] + a.uy[i] + p.q_i[k] * p.ny[k];
+    const InPlaneStress s = field(cx, cy);
+    const double nx = p.nx[k], ny = p.ny[k];
+    const double tx = s.xx * nx + s.xy * ny, ty = s.xy * nx + s.yy * ny;
+    p.sigma[k] = tx * nx + ty * ny;
+    p.tau[k] = -tx * ny + ty * nx;
+  }
+  const double f = m.geometry().contact_length_m() / m.geometry().area_m2();
+  int fitted = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!is_surface_automaton(a, p, i)) continue;
+    InPlaneStress got;
+    if (!patch_fit_stress(a, p, i, f, got)) continue;  // the plate's outer rim has no patch gaps
+    ++fitted;
+    const InPlaneStress want = field(a.ref_x[i] + a.ux[i], a.ref_y[i] + a.uy[i]);
+    const double scale = 1e7;
+    EXPECT_NEAR(got.xx, want.xx, 1e-10 * scale) << i;
+    EXPECT_NEAR(got.yy, want.yy, 1e-10 * scale) << i;
+    EXPECT_NEAR(got.xy, want.xy, 1e-10 * scale) << i;
+  }
+  EXPECT_GT(fitted, 60);  // the hole's first row (~40) and the plate's rim
+}
+
+// The first row around the hole at ten automata per radius, against Kirsch (uniaxial) and Lamé.
+// Face-corrected: hoop errors up to 33 % (Kirsch) and 41 % (Lamé) of the peak hoop stress,
+// measured; the patch fit: max 11.9 % / 9.5 %, RMS 4.7 % / 5.7 %. The bounds are the measured
+// values plus ~1 point (the lattice and the fit are deterministic; the margin covers compiler
+// contraction differences, 1e-3 at most). They stay above the 5 % of the task: the rows behind
+// the first are themselves 3–5 % off the smooth-hole field (docs/theory/boundary-stress.md §5).
+TEST(BoundaryStress, FirstRowAtTenPerRadius) {
+  const auto kf = hole(10, true, BoundaryStress::FaceCorrected);
+  const auto kp = hole(10, true, BoundaryStress::PatchFit);
+  const auto lf = hole(10, false, BoundaryStress::FaceCorrected);
+  const auto lp = hole(10, false, BoundaryStress::PatchFit);
+  print("kirsch/face", 10, kf);
+  print("kirsch/fit", 10, kp);
+  print("lame/face", 10, lf);
+  print("lame/fit", 10, lp);
+  EXPECT_GT(kf.hoop_max, 0.30);  // the defect the fit removes is there
+  EXPECT_GT(lf.hoop_max, 0.35);
+  EXPECT_LT(kp.hoop_max, 0.13);
+  EXPECT_LT(kp.hoop_rms, 0.055);
+  EXPECT_LT(lp.hoop_max, 0.105);
+  EXPECT_LT(lp.hoop_rms, 0.065);
+  EXPECT_LT(kp.radial_rms, 0.04);  // traction residual σ_rr, σ_rθ (measured 3.1 %, 4.3 %)
+  EXPECT_LT(lp.radial_rms, 0.05);
+  // Interior automata are the solver's own: the fit leaves them alone.
+  EXPECT_EQ(kp.interior_max, kf.interior_max);
+  EXPECT_EQ(lp.interior_max, lf.interior_max);
+}
+
+// Refinement: 5 → 20 automata per radius. Face-corrected, the first row does not converge (RMS
+// 14 %, 10 %, 10 % for Kirsch, measured); the patch fit roughly halves its RMS from 5 to 10 and
+// holds it at 20 (10.3 %, 4.7 %, 3.4 % Kirsch), and is below the face-corrected one at each.
+TEST(BoundaryStress, FirstRowUnderRefinement) {
+  double previous = 1.0;
+  for (int n : {5, 10, 20}) {
+    const auto face = hole(n, true, BoundaryStress::FaceCorrected);
+    const auto fit = hole(n, true, BoundaryStress::PatchFit);
+    print("kirsch/face", n, face);
+    print("kirsch/fit", n, fit);
+    EXPECT_LT(fit.hoop_rms, 0.8 * face.hoop_rms) << n;
+    EXPECT_LT(fit.hoop_rms, previous) << n;  // decreasing with refinement
+    previous = fit.hoop_rms;
+  }
+  EXPECT_LT(previous, 0.04);
+}
+
+}  // namespace
