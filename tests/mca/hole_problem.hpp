@@ -7,8 +7,8 @@
 // (docs/theory/boundary-stress.md §1).
 #include <algorithm>
 #include <array>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "mca_test_support.hpp"
@@ -59,6 +59,9 @@ struct HoleErrors {
   int first_row = 0, interior = 0;
   std::vector<double> row_hoop_max;  ///< rows 1, 2, 3: largest hoop error
   double scale_Pa = 0, a_eff_m = 0;
+  /// Per first-row automaton: signed hoop error, linked faces, r/a, θ.
+  std::vector<double> signed_hoop, r_over_a, theta;
+  std::vector<int> links;
 };
 
 /// Builds the plate, loads it with the exact field, relaxes it with damping to rest and measures.
@@ -70,7 +73,7 @@ struct HoleProblem {
   double E_Pa = 210e9, nu = 0.3;
   scene::PlaneModel plane = scene::PlaneModel::PlaneStress;
   double relax_transits = 4;  ///< relaxation time in units of b / c_shear (converged: 4 and 36
-                               ///< agree to 3e-4 of the scale at 10 and 20 per radius)
+                              ///< agree to 3e-4 of the scale at 10 and 20 per radius)
   BoundaryStress boundary_stress = BoundaryStress::FaceCorrected;
 
   /// The relaxed plate, ready to measure.
@@ -116,8 +119,7 @@ inline HoleProblem::Relaxed HoleProblem::relax() const {
       missing += std::hypot(m.lattice.x_m(row, col) - cx, m.lattice.y_m(row) - cy) < a_m;
   const double a_eff = std::sqrt(missing * m.geometry().area_m2() / M_PI);
   const double G = E_Pa / (2 * (1 + nu));
-  const double kappa =
-      plane == scene::PlaneModel::PlaneStress ? (3 - nu) / (1 + nu) : 3 - 4 * nu;
+  const double kappa = plane == scene::PlaneModel::PlaneStress ? (3 - nu) / (1 + nu) : 3 - 4 * nu;
   const KirschField field{a_eff, S1_Pa, S2_Pa, G, kappa};
   std::vector<double> r(n), th(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -195,8 +197,13 @@ inline HoleErrors HoleProblem::measure(const Relaxed& x, const std::vector<doubl
     const auto got = to_polar(sxx[i], syy[i], sxy[i], th[i]);
     const double dh = std::abs(got.tt - ex.tt) / e.scale_Pa;
     const double dr = std::max(std::abs(got.rr - ex.rr), std::abs(got.rt - ex.rt)) / e.scale_Pa;
-    if (row[i] >= 1 && row[i] <= 3) e.row_hoop_max[row[i] - 1] = std::max(e.row_hoop_max[row[i] - 1], dh);
+    if (row[i] >= 1 && row[i] <= 3)
+      e.row_hoop_max[row[i] - 1] = std::max(e.row_hoop_max[row[i] - 1], dh);
     if (row[i] == 1) {
+      e.signed_hoop.push_back((got.tt - ex.tt) / e.scale_Pa);
+      e.links.push_back(linked_count(m, i));
+      e.r_over_a.push_back(r[i] / a_m);
+      e.theta.push_back(th[i]);
       ++e.first_row;
       e.hoop_max = std::max(e.hoop_max, dh);
       e.radial_max = std::max(e.radial_max, dr);

@@ -35,7 +35,8 @@ test_support::HoleErrors hole(int per_radius, bool kirsch, BoundaryStress method
 // closed-form stresses (finite differences with h = 1e-4·a: truncation ~1e-8, round-off ~1e-9 of
 // the stress scale; 1e-6 leaves room and still catches any wrong coefficient, which is O(1)).
 TEST(BoundaryStress, KirschDisplacementMatchesItsStresses) {
-  for (auto plane : {cermet::scene::PlaneModel::PlaneStress, cermet::scene::PlaneModel::PlaneStrain}) {
+  for (auto plane :
+       {cermet::scene::PlaneModel::PlaneStress, cermet::scene::PlaneModel::PlaneStrain}) {
     const double E = 210e9, nu = 0.3, G = E / (2 * (1 + nu)), a = 3e-6;
     const bool ps = plane == cermet::scene::PlaneModel::PlaneStress;
     const test_support::KirschField f{a, 10e6, -4e6, G, ps ? (3 - nu) / (1 + nu) : 3 - 4 * nu};
@@ -66,12 +67,18 @@ TEST(BoundaryStress, Measure) {
         char label[32];
         std::snprintf(label, sizeof label, "%s/%s", kirsch ? "kirsch" : "lame",
                       m == BoundaryStress::PatchFit ? "fit" : "face");
-        print(label, n, hole(n, kirsch, m));
+        const auto e = hole(n, kirsch, m);
+        print(label, n, e);
+        if (std::getenv("CERMET_BOUNDARY_DUMP"))
+          for (std::size_t k = 0; k < e.links.size(); ++k)
+            std::printf("D %s %d %d %.4f %.4f %+.4f\n", label, n, e.links[k], e.r_over_a[k],
+                        e.theta[k], e.signed_hoop[k]);
       }
 }
 
-// The patch fit is exact for a linear stress field: pair forces set from σ(x) at each contact
-// point give every surface automaton σ at its centre (round-off: 1e-10 of the scale).
+// The patch fit is exact for a linear stress field in equilibrium (div σ = 0, every linear field a
+// body without body forces carries): pair forces set from σ(x) at each contact point give every
+// surface automaton σ at its centre (round-off: 1e-10 of the scale).
 TEST(BoundaryStress, PatchFitIsExactForALinearField) {
   HoleProblem hp;
   hp.per_radius = 6;
@@ -81,8 +88,9 @@ TEST(BoundaryStress, PatchFitIsExactForALinearField) {
   auto& p = m.pairs;
   const auto& a = m.automata;
   const auto field = [](double px, double py) {
-    return InPlaneStress{3e6 + 2e11 * px - 1e11 * py, -1e6 + 0.5e11 * px + 3e11 * py,
-                         2e6 - 1.5e11 * px + 0.7e11 * py};
+    // ∂σ_xx/∂x + ∂σ_xy/∂y = 2e11 − 2e11 = 0, ∂σ_xy/∂x + ∂σ_yy/∂y = −1.5e11 + 1.5e11 = 0
+    return InPlaneStress{3e6 + 2e11 * px - 1e11 * py, -1e6 + 0.5e11 * px + 1.5e11 * py,
+                         2e6 - 1.5e11 * px - 2e11 * py};
   };
   for (std::size_t k = 0; k < p.size(); ++k) {
     const std::uint32_t i = p.i[k];

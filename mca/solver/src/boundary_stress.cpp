@@ -9,7 +9,7 @@ namespace cermet::mca {
 namespace {
 
 constexpr int kPatchLinks = 2;  // the two rows behind the first (docs/theory/boundary-stress.md §3)
-constexpr int kUnknowns = 9;    // σ0 and h·∂σ/∂x, h·∂σ/∂y, three components each
+constexpr int kFields = 7;      // constant (3) and equilibrated linear (4) stress fields
 
 struct Face {
   double q, nx, ny, tx, ty;  // lever, outward normal, traction on this automaton's face
@@ -37,11 +37,21 @@ void for_faces(const AutomatonArrays& a, const PairArrays& p, std::size_t k, Fn&
   }
 }
 
-/// Cholesky solve of the symmetric positive definite normal equations; false when a pivot falls
-/// below rel_tol times the largest diagonal entry (a field the patch does not determine).
-bool cholesky_solve(std::array<double, kUnknowns * kUnknowns>& m, std::array<double, kUnknowns>& b,
+/// The stress fields of the fit at (x, y) (in units of h), out[j] = (xx, yy, xy): the three
+/// constant ones and the linear ones of the Airy functions x³, x²y, xy², y³ (σ_xx = φ_,yy,
+/// σ_yy = φ_,xx, σ_xy = −φ_,xy), which are every linear field in equilibrium without body forces.
+void fields(double x, double y, double (&out)[kFields][3]) {
+  const double f[kFields][3] = {{1, 0, 0},          {0, 1, 0},          {0, 0, 1},    {0, 6 * x, 0},
+                                {0, 2 * y, -2 * x}, {2 * x, 0, -2 * y}, {6 * y, 0, 0}};
+  for (int j = 0; j < kFields; ++j)
+    for (int c = 0; c < 3; ++c) out[j][c] = f[j][c];
+}
+
+/// Cholesky solve of the normal equations; false when a pivot falls below rel_tol times the
+/// largest diagonal entry (a field the patch does not determine).
+bool cholesky_solve(std::array<double, kFields * kFields>& m, std::array<double, kFields>& b,
                     double rel_tol) {
-  constexpr int N = kUnknowns;
+  constexpr int N = kFields;
   double dmax = 0;
   for (int i = 0; i < N; ++i) dmax = std::max(dmax, m[i * N + i]);
   if (!(dmax > 0)) return false;
@@ -80,8 +90,9 @@ bool is_surface_automaton(const AutomatonArrays& a, const PairArrays& p, std::si
 
 bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t i,
                       double face_over_area, InPlaneStress& out) {
-  // The patch: automata reached through linked faces within kPatchLinks links (at most 19).
-  std::array<std::uint32_t, 64> patch;
+  // The patch: automata reached through linked faces within kPatchLinks links (at most 19 on the
+  // lattice; the bound only guards a malformed adjacency).
+  std::array<std::uint32_t, 32> patch;
   std::size_t size = 0, begin = 0;
   patch[size++] = std::uint32_t(i);
   for (int l = 0; l < kPatchLinks; ++l) {
@@ -95,43 +106,44 @@ bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t
     begin = end;
   }
   const double xi = a.ref_x[i] + a.ux[i], yi = a.ref_y[i] + a.uy[i];
-  double h = 0;  // length unit of the gradient terms: the largest lever (≈ d/2)
+  double h = 0;  // length unit of the linear fields: the largest lever (≈ d/2)
   for_faces(a, p, i, [&](const Face& f) { h = std::max(h, f.q); });
   if (!(h > 0)) return false;
-  // Least squares over the interior automata k of the patch: their sym(M_k) (7.1) against the
-  // model's, M_k(p) = Σ_f (S/Ω)·q_f·sym(n_f ⊗ σ(x_f)·n_f) with x_f = x_k + q_f·n_f the contact
-  // point; p = (σ0, h·∂σ/∂x, h·∂σ/∂y) in the basis E_xx, E_yy, E_xy = [[0, 1], [1, 0]].
-  std::array<double, kUnknowns * kUnknowns> normal{};
-  std::array<double, kUnknowns> rhs{};
+  // Least squares over the interior automata k of the patch: their sym(M_k) of (7.1) against the
+  // model's, sym M_k(c) = Σ_f (S/Ω)·q_f·sym(n_f ⊗ σ(x_f)·n_f), σ = Σ_j c_j·B_j, x_f = x_k + q_f·n_f
+  // the contact point (boundary-stress.md (3.2)).
+  std::array<double, kFields * kFields> normal{};
+  std::array<double, kFields> rhs{};
+  double B[kFields][3];
   for (std::size_t n = 0; n < size; ++n) {
     const std::uint32_t k = patch[n];
     if (is_surface_automaton(a, p, k)) continue;
     const double xk = a.ref_x[k] + a.ux[k] - xi, yk = a.ref_y[k] + a.uy[k] - yi;
-    std::array<double, 3 * kUnknowns> R{};
+    double R[3][kFields] = {};
     double mk[3] = {0, 0, 0};
     for_faces(a, p, k, [&](const Face& f) {
       const double w = face_over_area * f.q, nx = f.nx, ny = f.ny;
       mk[0] += w * nx * f.tx;
       mk[1] += w * ny * f.ty;
       mk[2] += w * 0.5 * (nx * f.ty + ny * f.tx);
-      // sym(n ⊗ E_b·n) as (xx, yy, xy) for b = xx, yy, xy.
-      const double basis[3][3] = {
-          {nx * nx, 0, 0.5 * nx * ny}, {0, ny * ny, 0.5 * nx * ny}, {nx * ny, nx * ny, 0.5}};
-      const double mono[3] = {1.0, (xk + f.q * nx) / h, (yk + f.q * ny) / h};
-      for (int c = 0; c < 3; ++c)
-        for (int b = 0; b < 3; ++b)
-          for (int r = 0; r < 3; ++r) R[r * kUnknowns + c * 3 + b] += w * mono[c] * basis[b][r];
+      fields((xk + f.q * nx) / h, (yk + f.q * ny) / h, B);
+      for (int j = 0; j < kFields; ++j) {
+        const double tx = B[j][0] * nx + B[j][2] * ny, ty = B[j][2] * nx + B[j][1] * ny;
+        R[0][j] += w * nx * tx;
+        R[1][j] += w * ny * ty;
+        R[2][j] += w * 0.5 * (nx * ty + ny * tx);
+      }
     });
     for (int r = 0; r < 3; ++r)
-      for (int u = 0; u < kUnknowns; ++u) {
-        rhs[u] += R[r * kUnknowns + u] * mk[r];
-        for (int v = 0; v < kUnknowns; ++v)
-          normal[u * kUnknowns + v] += R[r * kUnknowns + u] * R[r * kUnknowns + v];
+      for (int u = 0; u < kFields; ++u) {
+        rhs[u] += R[r][u] * mk[r];
+        for (int v = 0; v < kFields; ++v) normal[u * kFields + v] += R[r][u] * R[r][v];
       }
   }
-  // 1e-8: the normal matrix of three interior automata one link apart has pivots of order 1; a
-  // collinear set has a zero pivot up to round-off (1e-16).
-  if (!cholesky_solve(normal, rhs, 1e-8)) return false;
+  // 1e-10: interior automata spread over two rows give pivots of order 1e-2 of the largest; one
+  // row of them (collinear centres) leaves a pivot at round-off, 1e-16.
+  if (!cholesky_solve(normal, rhs, 1e-10)) return false;
+  // At x_i the linear fields vanish: σ = (c_0, c_1, c_2).
   out = {rhs[0], rhs[1], rhs[2]};
   return true;
 }

@@ -50,8 +50,8 @@ RunConfig read_mca_parameters(const io::Parameters& p) {
   c.solver.contact_skin = p.real("mca.contact_skin");
   c.solver.energy_blowup_factor = p.real("mca.energy_blowup_factor");
   c.solver.boundary_stress = p.text("mca.boundary_stress") == "patch_fit"
-                                ? BoundaryStress::PatchFit
-                                : BoundaryStress::FaceCorrected;
+                                 ? BoundaryStress::PatchFit
+                                 : BoundaryStress::FaceCorrected;
   c.mass_scaling = read_mass_scaling(p);
   c.automaton_size_m = p.real("mca.automaton_size_um") * 1e-6;
   c.material_source = p.text("mca.material");

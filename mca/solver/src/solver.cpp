@@ -598,8 +598,7 @@ void Solver::step_impl() {
       // Unstressed contact distance such that a compressed bond keeps its normal force.
       p.contact_gap_m[k] = (qi + qj) / (1.0 + std::min(sg, 0.0) / mc);
       // The pair update wrote the slip of unlinked pairs only.
-      if (mu > 0)
-        p.dl[k] = stages::step_slip<Flags::rotation>(motion_view, std::uint32_t(k), i, j);
+      if (mu > 0) p.dl[k] = stages::step_slip<Flags::rotation>(motion_view, std::uint32_t(k), i, j);
     }
     sg = 0.0;
     tu = 0.0;
