@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "cermet/mca/boundary_stress.hpp"
 #include "cermet/mca/solver.hpp"
@@ -161,6 +162,75 @@ TEST(BoundaryStress, FirstRowUnderRefinement) {
     previous = fit.hoop_rms;
   }
   EXPECT_LT(previous, 0.04);
+}
+
+// The energy ledger with the patch fit: the dynamics are those of the face-corrected tensors (the
+// forces and the return map never read the fitted ones), only which bonds break and when changes.
+// A small elastic-plastic beam bent until bonds break, with the bound of the dissipation test
+// (Dissipation.NonNegativeAndNonDecreasingInBending): automata with a missing face over-state their
+// plastic release by up to 1/6, the interior by up to 3 % the other way, so
+// |residual| ≤ (share/6 + 3 %)·W_p; fracture is booked by the released bond energies.
+struct LedgerRun {
+  EnergyLedger e;
+  double face_share = 0;
+  std::size_t breaks = 0, surface_breaks = 0;  ///< all, and those at an automaton with a free face
+};
+LedgerRun bend_small_beam(const char* boundary_stress) {
+  std::string ini = R"(
+[scene]
+kind = bending
+[specimen]
+width_um = 40
+height_um = 8
+[structure]
+pixel_um = 0.1
+seed = 1
+tic_fraction = 0.5
+particle_diameter_um = 3.0
+min_gap_um = 0.3
+[mca]
+automaton_size_um = 0.4
+boundary_stress = )";
+  ini += boundary_stress;
+  ini += R"(
+[bending]
+span_um = 36
+support_radius_um = 3
+mandrel_radius_um = 3
+velocity_m_per_s = 4
+max_angle_deg = 4
+)";
+  test_support::SceneRun run(test_support::scene_from_ini(ini));
+  while (!run.scenario->finished(*run.solver)) {
+    run.solver->run_steps(20);
+    run.scenario->observe(*run.solver);
+  }
+  LedgerRun out;
+  out.e = run.solver->update_energy();
+  out.breaks = run.solver->breaks().size();
+  const auto& a = run.model->automata;
+  for (const auto& b : run.solver->breaks())
+    out.surface_breaks += a.slot_begin[b.i + 1] - a.slot_begin[b.i] < 6 ||
+                          a.slot_begin[b.j + 1] - a.slot_begin[b.j] < 6;
+  double w_face = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.slot_begin[i + 1] - a.slot_begin[i] < 6) w_face += a.plastic_work[i];
+  out.face_share = w_face / out.e.plastic;
+  return out;
+}
+
+TEST(BoundaryStress, EnergyBalanceWithThePatchFit) {
+  const LedgerRun face = bend_small_beam("face_corrected");
+  const LedgerRun fit = bend_small_beam("patch_fit");
+  std::printf("face_corrected: breaks %zu (surface %zu) residual/W_ext %.4f bound/W_ext %.4f\n",
+              face.breaks, face.surface_breaks, face.e.balance_residual() / face.e.external_work,
+              (face.face_share / 6 + 0.03) * face.e.plastic / face.e.external_work);
+  std::printf("patch_fit:      breaks %zu (surface %zu) residual/W_ext %.4f bound/W_ext %.4f\n",
+              fit.breaks, fit.surface_breaks, fit.e.balance_residual() / fit.e.external_work,
+              (fit.face_share / 6 + 0.03) * fit.e.plastic / fit.e.external_work);
+  EXPECT_GT(fit.surface_breaks, 0u);  // bonds at the free edge: the deferred fracture test ran
+  EXPECT_LT(std::abs(fit.e.balance_residual()), (fit.face_share / 6.0 + 0.03) * fit.e.plastic);
+  EXPECT_LT(std::abs(face.e.balance_residual()), (face.face_share / 6.0 + 0.03) * face.e.plastic);
 }
 
 }  // namespace
