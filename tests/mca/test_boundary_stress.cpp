@@ -11,6 +11,8 @@
 #include "hole_problem.hpp"
 
 using namespace cermet::mca;
+namespace scene = cermet::scene;
+namespace mixture = cermet::mixture;
 using cermet::mca::test_support::HoleProblem;
 
 namespace {
@@ -117,6 +119,65 @@ TEST(BoundaryStress, PatchFitIsExactForALinearField) {
     EXPECT_NEAR(got.xy, want.xy, 1e-10 * scale) << i;
   }
   EXPECT_GT(fitted, 60);  // the hole's first row (~40) and the plate's rim
+}
+
+// The fit stays inside one material: a three-row TiC skin on a NiCr block, stretched along the
+// skin (iso-strain, σ_xx = E·ε in each phase: σ_xx jumps by E_TiC/E_NiCr = 2.1 at the interface).
+// Pair forces are set from the phase stresses (pairs across the interface with the skin's, so that
+// every skin automaton's faces carry one tensor). The skin's surface automata must read the TiC
+// stress to round-off (1e-10): their two-link patches reach the binder, and a fit that used it
+// would mix the two. Binder surface automata away from the interface read the binder's.
+TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
+  const double d = 0.3e-6, W = 6e-6, H = 3e-6;
+  scene::Specimen s;
+  s.width_m = W;
+  s.height_m = H;
+  const HexLattice lattice = HexLattice::fill_rectangle(W, H, d);
+  const double row = lattice.geometry.row_spacing_m();
+  const double cut = lattice.y0_m + 2.5 * row;  // rows 0, 1, 2: TiC
+  mixture::PhaseMap map = homogeneous_map(s, d / 8, mixture::Phase::Binder, 0.0);
+  for (int iy = 0; iy < map.ny; ++iy)
+    for (int ix = 0; ix < map.nx; ++ix)
+      if (map.y_centre(iy) < cut) {
+        map.phase[map.index(ix, iy)] = std::uint8_t(mixture::Phase::TiC);
+        map.tic_fraction[map.index(ix, iy)] = 1.0f;
+      }
+  ModelOptions mo;
+  mo.automaton_size_m = d;
+  const mixture::Material binder = test_support::elastic_material(210e9, 0.3);
+  const mixture::Material tic = test_support::elastic_material(450e9, 0.19);
+  Model m = build_model(map, test_support::law_of(binder, tic), s, mo);
+  auto& p = m.pairs;
+  const auto& a = m.automata;
+  const double eps = 1e-4;
+  const auto stress_of = [&](std::size_t i) {  // σ_xx of the automaton's phase
+    return a.ref_y[i] < cut ? 450e9 * eps : 210e9 * eps;
+  };
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    // A pair across the interface carries the skin's stress: the skin's faces are then all of one
+    // tensor (its interior automata are exact), the binder's first row behind it is not used.
+    const double sxx = std::max(stress_of(p.i[k]), stress_of(p.j[k]));
+    const double nx = p.nx[k], ny = p.ny[k];
+    p.sigma[k] = sxx * nx * nx;
+    p.tau[k] = -sxx * nx * ny;
+  }
+  const double f = m.geometry().contact_length_m() / m.geometry().area_m2();
+  int skin = 0, fitted = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    // Binder automata within three rows of the interface: their faces to the skin carry the skin's
+    // stress by the set-up above, not one tensor; not a test of the fit.
+    if (!is_surface_automaton(a, p, i) || (a.ref_y[i] > cut && a.ref_y[i] < cut + 3 * row))
+      continue;
+    InPlaneStress got;
+    if (!patch_fit_stress(a, p, i, f, got)) continue;
+    ++fitted;
+    skin += a.ref_y[i] < cut;
+    EXPECT_NEAR(got.xx, stress_of(i), 1e-10 * 450e9 * eps) << i;
+    EXPECT_NEAR(got.yy, 0.0, 1e-10 * 450e9 * eps) << i;
+    EXPECT_NEAR(got.xy, 0.0, 1e-10 * 450e9 * eps) << i;
+  }
+  EXPECT_GT(skin, 10);  // the skin's two rows do determine a linear field
+  EXPECT_GT(fitted, 40);
 }
 
 // The first row around the hole at ten automata per radius, against Kirsch (uniaxial) and Lamé.

@@ -90,8 +90,11 @@ bool is_surface_automaton(const AutomatonArrays& a, const PairArrays& p, std::si
 
 bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t i,
                       double face_over_area, InPlaneStress& out) {
-  // The patch: automata reached through linked faces within kPatchLinks links (at most 19 on the
-  // lattice; the bound only guards a malformed adjacency).
+  // The patch: automata of i's material reached through linked faces within kPatchLinks links
+  // (at most 19 on the lattice; the bound only guards a malformed adjacency). One material only:
+  // across a phase boundary the stress jumps (a stiff particle carries more at the same strain)
+  // and a smooth fit would hand the binder some of the particle's stress.
+  const std::uint16_t material = a.material[i];
   std::array<std::uint32_t, 32> patch;
   std::size_t size = 0, begin = 0;
   patch[size++] = std::uint32_t(i);
@@ -99,7 +102,7 @@ bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t
     const std::size_t end = size;
     for (std::size_t k = begin; k < end; ++k)
       for_faces(a, p, patch[k], [&](const Face& f) {
-        if (f.linked && size < patch.size() &&
+        if (f.linked && a.material[f.other] == material && size < patch.size() &&
             std::find(patch.begin(), patch.begin() + size, f.other) == patch.begin() + size)
           patch[size++] = f.other;
       });
