@@ -79,54 +79,93 @@ TEST(BoundaryStress, Measure) {
       }
 }
 
+/// The patch fit at i with the automata's current tensors (as the solver applies it).
+bool fit_at(const Model& m, std::size_t i, InPlaneStress& out) {
+  const auto& a = m.automata;
+  std::vector<std::uint8_t> surface(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) surface[k] = is_surface_automaton(a, m.pairs, k);
+  std::vector<FitWeight> w;
+  if (!patch_fit_weights(a, m.pairs, i, surface.data(), w)) return false;
+  out = apply_patch_fit(a, w.data(), w.data() + w.size());
+  return true;
+}
+
 // The patch fit is exact for a linear stress field in equilibrium (div σ = 0, every linear field a
-// body without body forces carries): pair forces set from σ(x) at each contact point give every
-// surface automaton σ at its centre (round-off: 1e-10 of the scale).
+// body without body forces carries): interior tensors set to σ(x) at their centres give every
+// surface automaton σ at its centre (round-off: 1e-10 of the scale). The hole's first row and the
+// plate's rim are all fitted: none is rejected by the amplification guard.
 TEST(BoundaryStress, PatchFitIsExactForALinearField) {
   HoleProblem hp;
   hp.per_radius = 6;
   hp.relax_transits = 0;
   const auto x = hp.relax();
   Model& m = *x.model;
-  auto& p = m.pairs;
-  const auto& a = m.automata;
+  auto& a = m.automata;
   const auto field = [](double px, double py) {
     // ∂σ_xx/∂x + ∂σ_xy/∂y = 2e11 − 2e11 = 0, ∂σ_xy/∂x + ∂σ_yy/∂y = −1.5e11 + 1.5e11 = 0
     return InPlaneStress{3e6 + 2e11 * px - 1e11 * py, -1e6 + 0.5e11 * px + 1.5e11 * py,
                          2e6 - 1.5e11 * px - 2e11 * py};
   };
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const std::uint32_t i = p.i[k];
-    const double cx = a.ref_x[i] + a.ux[i] + p.q_i[k] * p.nx[k];
-    const double cy = a.ref_y[i] + a.uy[i] + p.q_i[k] * p.ny[k];
-    const InPlaneStress s = field(cx, cy);
-    const double nx = p.nx[k], ny = p.ny[k];
-    const double tx = s.xx * nx + s.xy * ny, ty = s.xy * nx + s.yy * ny;
-    p.sigma[k] = tx * nx + ty * ny;
-    p.tau[k] = -tx * ny + ty * nx;
-  }
-  const double f = m.geometry().contact_length_m() / m.geometry().area_m2();
-  int fitted = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!is_surface_automaton(a, p, i)) continue;
-    InPlaneStress got;
-    if (!patch_fit_stress(a, p, i, f, got)) continue;  // the plate's outer rim has no patch gaps
-    ++fitted;
+    const InPlaneStress s = field(a.ref_x[i] + a.ux[i], a.ref_y[i] + a.uy[i]);
+    a.sxx[i] = s.xx, a.syy[i] = s.yy, a.sxy[i] = s.xy;
+  }
+  int surface = 0, fitted = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!is_surface_automaton(a, m.pairs, i)) continue;
+    ++surface;
     const InPlaneStress want = field(a.ref_x[i] + a.ux[i], a.ref_y[i] + a.uy[i]);
+    InPlaneStress got;
+    if (!fit_at(m, i, got)) continue;
+    ++fitted;
     const double scale = 1e7;
     EXPECT_NEAR(got.xx, want.xx, 1e-10 * scale) << i;
     EXPECT_NEAR(got.yy, want.yy, 1e-10 * scale) << i;
     EXPECT_NEAR(got.xy, want.xy, 1e-10 * scale) << i;
   }
+  EXPECT_EQ(fitted, surface);
   EXPECT_GT(fitted, 60);  // the hole's first row (~40) and the plate's rim
+}
+
+// The amplification guard: a surface automaton whose interior neighbours of its material are few
+// and nearly in line (here: a binder automaton in a one-row binder strip between TiC) gets no
+// fit, and keeps its face-corrected tensor, instead of extrapolating noise (such patches gave
+// fits of 10^3 times the stress in the bending scene before the guard).
+TEST(BoundaryStress, PatchFitRefusesAPatchThatDoesNotPinTheField) {
+  const double d = 0.3e-6, W = 6e-6, H = 3e-6;
+  scene::Specimen s;
+  s.width_m = W;
+  s.height_m = H;
+  const HexLattice lattice = HexLattice::fill_rectangle(W, H, d);
+  const double row = lattice.geometry.row_spacing_m();
+  // Binder rows 0 and 1, TiC above: the binder's surface row has one interior row behind it.
+  const double cut = lattice.y0_m + 1.5 * row;
+  mixture::PhaseMap map = homogeneous_map(s, d / 8, mixture::Phase::TiC, 1.0);
+  for (int iy = 0; iy < map.ny; ++iy)
+    for (int ix = 0; ix < map.nx; ++ix)
+      if (map.y_centre(iy) < cut) {
+        map.phase[map.index(ix, iy)] = std::uint8_t(mixture::Phase::Binder);
+        map.tic_fraction[map.index(ix, iy)] = 0.0f;
+      }
+  ModelOptions mo;
+  mo.automaton_size_m = d;
+  Model m =
+      build_model(map, test_support::law_of(test_support::elastic_material(210e9, 0.3)), s, mo);
+  const auto& a = m.automata;
+  int bottom = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a.ref_y[i] > lattice.y0_m + 0.5 * row || !is_surface_automaton(a, m.pairs, i)) continue;
+    ++bottom;
+    InPlaneStress got;
+    EXPECT_FALSE(fit_at(m, i, got)) << i;
+  }
+  EXPECT_GT(bottom, 15);
 }
 
 // The fit stays inside one material: a three-row TiC skin on a NiCr block, stretched along the
 // skin (iso-strain, σ_xx = E·ε in each phase: σ_xx jumps by E_TiC/E_NiCr = 2.1 at the interface).
-// Pair forces are set from the phase stresses (pairs across the interface with the skin's, so that
-// every skin automaton's faces carry one tensor). The skin's surface automata must read the TiC
-// stress to round-off (1e-10): their two-link patches reach the binder, and a fit that used it
-// would mix the two. Binder surface automata away from the interface read the binder's.
+// Every surface automaton must read its own phase's stress to round-off (1e-10): the skin's
+// two-link patches reach the binder, and a fit that used it would mix the two.
 TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
   const double d = 0.3e-6, W = 6e-6, H = 3e-6;
   scene::Specimen s;
@@ -147,29 +186,17 @@ TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
   const mixture::Material binder = test_support::elastic_material(210e9, 0.3);
   const mixture::Material tic = test_support::elastic_material(450e9, 0.19);
   Model m = build_model(map, test_support::law_of(binder, tic), s, mo);
-  auto& p = m.pairs;
-  const auto& a = m.automata;
+  auto& a = m.automata;
   const double eps = 1e-4;
   const auto stress_of = [&](std::size_t i) {  // σ_xx of the automaton's phase
     return a.ref_y[i] < cut ? 450e9 * eps : 210e9 * eps;
   };
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    // A pair across the interface carries the skin's stress: the skin's faces are then all of one
-    // tensor (its interior automata are exact), the binder's first row behind it is not used.
-    const double sxx = std::max(stress_of(p.i[k]), stress_of(p.j[k]));
-    const double nx = p.nx[k], ny = p.ny[k];
-    p.sigma[k] = sxx * nx * nx;
-    p.tau[k] = -sxx * nx * ny;
-  }
-  const double f = m.geometry().contact_length_m() / m.geometry().area_m2();
+  for (std::size_t i = 0; i < a.size(); ++i) a.sxx[i] = stress_of(i), a.syy[i] = a.sxy[i] = 0;
   int skin = 0, fitted = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    // Binder automata within three rows of the interface: their faces to the skin carry the skin's
-    // stress by the set-up above, not one tensor; not a test of the fit.
-    if (!is_surface_automaton(a, p, i) || (a.ref_y[i] > cut && a.ref_y[i] < cut + 3 * row))
-      continue;
+    if (!is_surface_automaton(a, m.pairs, i)) continue;
     InPlaneStress got;
-    if (!patch_fit_stress(a, p, i, f, got)) continue;
+    if (!fit_at(m, i, got)) continue;
     ++fitted;
     skin += a.ref_y[i] < cut;
     EXPECT_NEAR(got.xx, stress_of(i), 1e-10 * 450e9 * eps) << i;

@@ -12,7 +12,7 @@ constexpr int kPatchLinks = 2;  // the two rows behind the first (docs/theory/bo
 constexpr int kFields = 7;      // constant (3) and equilibrated linear (4) stress fields
 
 struct Face {
-  double q, nx, ny, tx, ty;  // lever, outward normal, traction on this automaton's face
+  double q;  // lever
   std::uint32_t other;
   bool linked;
 };
@@ -23,17 +23,8 @@ void for_faces(const AutomatonArrays& a, const PairArrays& p, std::size_t k, Fn&
     const std::uint32_t e = a.slots[s];
     const std::uint32_t pr = e & kSlotIndexMask;
     const bool is_j = (e & kSlotIsJ) != 0;
-    const double sg = p.sigma[pr], tu = p.tau[pr];
-    Face f;
-    f.linked = p.state[pr] == std::uint8_t(PairState::Linked);
-    f.q = is_j ? p.q_j[pr] : p.q_i[pr];
-    f.nx = is_j ? -p.nx[pr] : p.nx[pr];
-    f.ny = is_j ? -p.ny[pr] : p.ny[pr];
-    // σ·n + τ·t with t = e_z × n: the same formula on both sides (n and t both flip).
-    f.tx = sg * f.nx - tu * f.ny;
-    f.ty = sg * f.ny + tu * f.nx;
-    f.other = is_j ? p.i[pr] : p.j[pr];
-    fn(f);
+    fn(Face{is_j ? p.q_j[pr] : p.q_i[pr], is_j ? p.i[pr] : p.j[pr],
+            p.state[pr] == std::uint8_t(PairState::Linked)});
   }
 }
 
@@ -47,10 +38,9 @@ void fields(double x, double y, double (&out)[kFields][3]) {
     for (int c = 0; c < 3; ++c) out[j][c] = f[j][c];
 }
 
-/// Cholesky solve of the normal equations; false when a pivot falls below rel_tol times the
-/// largest diagonal entry (a field the patch does not determine).
-bool cholesky_solve(std::array<double, kFields * kFields>& m, std::array<double, kFields>& b,
-                    double rel_tol) {
+/// Cholesky factor of the normal matrix in place (lower triangle); false when a pivot falls
+/// below rel_tol times the largest diagonal entry (a field the patch does not determine).
+bool cholesky(std::array<double, kFields * kFields>& m, double rel_tol) {
   constexpr int N = kFields;
   double dmax = 0;
   for (int i = 0; i < N; ++i) dmax = std::max(dmax, m[i * N + i]);
@@ -67,6 +57,13 @@ bool cholesky_solve(std::array<double, kFields * kFields>& m, std::array<double,
       m[r * N + c] = s / d;
     }
   }
+  return true;
+}
+
+/// Solves L·Lᵀ·x = b with the factor of cholesky().
+void cholesky_solve(const std::array<double, kFields * kFields>& m,
+                    std::array<double, kFields>& b) {
+  constexpr int N = kFields;
   for (int r = 0; r < N; ++r) {
     double s = b[r];
     for (int k = 0; k < r; ++k) s -= m[r * N + k] * b[k];
@@ -77,7 +74,6 @@ bool cholesky_solve(std::array<double, kFields * kFields>& m, std::array<double,
     for (int k = r + 1; k < N; ++k) s -= m[k * N + r] * b[k];
     b[r] = s / m[r * N + r];
   }
-  return true;
 }
 
 }  // namespace
@@ -88,8 +84,8 @@ bool is_surface_automaton(const AutomatonArrays& a, const PairArrays& p, std::si
   return n < 6;
 }
 
-bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t i,
-                      double face_over_area, InPlaneStress& out) {
+bool patch_fit_weights(const AutomatonArrays& a, const PairArrays& p, std::size_t i,
+                       const std::uint8_t* surface, std::vector<FitWeight>& out) {
   // The patch: automata of i's material reached through linked faces within kPatchLinks links
   // (at most 19 on the lattice; the bound only guards a malformed adjacency). One material only:
   // across a phase boundary the stress jumps (a stiff particle carries more at the same strain)
@@ -112,42 +108,58 @@ bool patch_fit_stress(const AutomatonArrays& a, const PairArrays& p, std::size_t
   double h = 0;  // length unit of the linear fields: the largest lever (≈ d/2)
   for_faces(a, p, i, [&](const Face& f) { h = std::max(h, f.q); });
   if (!(h > 0)) return false;
-  // Least squares over the interior automata k of the patch: their sym(M_k) of (7.1) against the
-  // model's, sym M_k(c) = Σ_f (S/Ω)·q_f·sym(n_f ⊗ σ(x_f)·n_f), σ = Σ_j c_j·B_j, x_f = x_k + q_f·n_f
-  // the contact point (boundary-stress.md (3.2)).
+  // Least squares over the interior automata k of the patch: their tensors σ^k against the
+  // model's σ(x_k) = Σ_j c_j·B_j(ξ_k), ξ_k = (x_k − x_i)/h (boundary-stress.md (4.2)). An
+  // interior automaton's tensor of a linear field is the field at its centre: its six faces are
+  // symmetric about it. Normal equations N·c = Σ_k B(ξ_k)ᵀ·σ^k.
   std::array<double, kFields * kFields> normal{};
-  std::array<double, kFields> rhs{};
+  std::array<std::uint32_t, 32> used;
+  std::array<std::array<double, 2>, 32> xi_used;
+  std::size_t n_used = 0;
   double B[kFields][3];
   for (std::size_t n = 0; n < size; ++n) {
     const std::uint32_t k = patch[n];
-    if (is_surface_automaton(a, p, k)) continue;
-    const double xk = a.ref_x[k] + a.ux[k] - xi, yk = a.ref_y[k] + a.uy[k] - yi;
-    double R[3][kFields] = {};
-    double mk[3] = {0, 0, 0};
-    for_faces(a, p, k, [&](const Face& f) {
-      const double w = face_over_area * f.q, nx = f.nx, ny = f.ny;
-      mk[0] += w * nx * f.tx;
-      mk[1] += w * ny * f.ty;
-      mk[2] += w * 0.5 * (nx * f.ty + ny * f.tx);
-      fields((xk + f.q * nx) / h, (yk + f.q * ny) / h, B);
-      for (int j = 0; j < kFields; ++j) {
-        const double tx = B[j][0] * nx + B[j][2] * ny, ty = B[j][2] * nx + B[j][1] * ny;
-        R[0][j] += w * nx * tx;
-        R[1][j] += w * ny * ty;
-        R[2][j] += w * 0.5 * (nx * ty + ny * tx);
-      }
-    });
-    for (int r = 0; r < 3; ++r)
-      for (int u = 0; u < kFields; ++u) {
-        rhs[u] += R[r][u] * mk[r];
-        for (int v = 0; v < kFields; ++v) normal[u * kFields + v] += R[r][u] * R[r][v];
-      }
+    if (surface[k]) continue;
+    const double x = (a.ref_x[k] + a.ux[k] - xi) / h, y = (a.ref_y[k] + a.uy[k] - yi) / h;
+    fields(x, y, B);
+    for (int u = 0; u < kFields; ++u)
+      for (int v = 0; v < kFields; ++v)
+        for (int r = 0; r < 3; ++r) normal[u * kFields + v] += B[u][r] * B[v][r];
+    used[n_used] = k;
+    xi_used[n_used++] = {x, y};
   }
-  // 1e-10: interior automata spread over two rows give pivots of order 1e-2 of the largest; one
+  // 1e-8: interior automata spread over two rows give pivots of order 1e-2 of the largest; one
   // row of them (collinear centres) leaves a pivot at round-off, 1e-16.
-  if (!cholesky_solve(normal, rhs, 1e-10)) return false;
-  // At x_i the linear fields vanish: σ = (c_0, c_1, c_2).
-  out = {rhs[0], rhs[1], rhs[2]};
+  if (n_used == 0 || !cholesky(normal, 1e-8)) return false;
+  // The fit at ξ = 0 is (c_0, c_1, c_2) = rows 0–2 of N⁻¹ times the right-hand side, so
+  // W_k = (N⁻¹)_{0..2, ·}·B(ξ_k)ᵀ. Rows of N⁻¹ from N·x = e_r (N is symmetric).
+  std::array<std::array<double, kFields>, 3> inv_rows;
+  for (int r = 0; r < 3; ++r) {
+    inv_rows[r].fill(0.0);
+    inv_rows[r][r] = 1.0;
+    cholesky_solve(normal, inv_rows[r]);
+  }
+  const std::size_t first = out.size();
+  double amplification = 0;
+  for (std::size_t n = 0; n < n_used; ++n) {
+    fields(xi_used[n][0], xi_used[n][1], B);
+    FitWeight t{used[n], {}};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        double w = 0;
+        for (int j = 0; j < kFields; ++j) w += inv_rows[r][j] * B[j][c];
+        t.w[r][c] = w;
+      }
+    double row_max = 0;
+    for (int r = 0; r < 3; ++r)
+      row_max = std::max(row_max, std::abs(t.w[r][0]) + std::abs(t.w[r][1]) + std::abs(t.w[r][2]));
+    amplification += row_max;
+    out.push_back(t);
+  }
+  if (!(amplification <= kMaxPatchAmplification)) {
+    out.resize(first);
+    return false;
+  }
   return true;
 }
 

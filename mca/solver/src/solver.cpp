@@ -920,12 +920,16 @@ void Solver::fail_automata_beyond_ultimate_strain() {
 void Solver::update_surface_set() {
   surface_automata_.clear();
   deferred_pairs_.clear();
+  fit_weights_.clear();
+  fit_begin_.assign(1, 0);
   const auto& a = model_.automata;
   const auto& p = model_.pairs;
   deferred_pair_.assign(p.size(), 0);
   if (settings_.boundary_stress != BoundaryStress::PatchFit) return;
+  surface_flag_.assign(a.size(), 0);
   for (std::size_t i = 0; i < a.size(); ++i)
     if (is_surface_automaton(a, p, i)) {
+      surface_flag_[i] = 1;
       surface_automata_.push_back(std::uint32_t(i));
       for (std::uint32_t s = a.slot_begin[i]; s < a.slot_begin[i + 1]; ++s)
         deferred_pair_[a.slots[s] & kSlotIndexMask] = 1;
@@ -935,24 +939,24 @@ void Solver::update_surface_set() {
       deferred_pairs_.push_back(std::uint32_t(k));
     else
       deferred_pair_[k] = 0;
-  surface_stress_.resize(surface_automata_.size());
+  // The weights from the current geometry: rebuilt with the set (when bonds break), so they
+  // follow the specimen's shape; between rebuilds the positions change by the small strains only.
+  for (const std::uint32_t i : surface_automata_) {
+    patch_fit_weights(a, p, i, surface_flag_.data(), fit_weights_);
+    fit_begin_.push_back(std::uint32_t(fit_weights_.size()));
+  }
 }
 
 void Solver::fit_surface_stresses() {
   auto& a = model_.automata;
-  const auto& p = model_.pairs;
-  const double f = model_.geometry().contact_length_m() / model_.geometry().area_m2();
-  // All fits first: each reads the faces of its patch, none the tensors it overwrites.
   for (std::size_t n = 0; n < surface_automata_.size(); ++n) {
+    if (fit_begin_[n] == fit_begin_[n + 1]) continue;  // undefined: the face-corrected tensor
     const std::uint32_t i = surface_automata_[n];
-    surface_stress_[n] = {a.sxx[i], a.syy[i], a.sxy[i]};  // kept where the fit is undefined
-    patch_fit_stress(a, p, i, f, surface_stress_[n]);
-  }
-  for (std::size_t n = 0; n < surface_automata_.size(); ++n) {
-    const std::uint32_t i = surface_automata_[n];
-    a.sxx[i] = surface_stress_[n].xx;
-    a.syy[i] = surface_stress_[n].yy;
-    a.sxy[i] = surface_stress_[n].xy;
+    const InPlaneStress s = apply_patch_fit(a, fit_weights_.data() + fit_begin_[n],
+                                            fit_weights_.data() + fit_begin_[n + 1]);
+    a.sxx[i] = s.xx;
+    a.syy[i] = s.yy;
+    a.sxy[i] = s.xy;
   }
 }
 

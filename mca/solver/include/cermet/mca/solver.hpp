@@ -114,7 +114,8 @@ class Solver {
   /// The automata with fewer than six linked faces and the linked pairs that touch them (whose
   /// fracture test waits for the patch fit); rebuilt when bonds break.
   void update_surface_set();
-  /// Overwrites the tensors of the surface automata with their patch fit (where it is defined).
+  /// Overwrites the tensors of the surface automata with their patch fit (where it is defined;
+  /// it reads interior automata only, so the order does not matter).
   void fit_surface_stresses();
 
   Model& model_;
@@ -145,11 +146,12 @@ class Solver {
   std::vector<std::uint32_t> prescribed_;  ///< automata with a prescribed component
   std::vector<double> grip_fx_, grip_fy_;  ///< their grip forces of the last step
   std::unique_ptr<LatticeRuns> runs_;      ///< unit-stride runs of each chunk
-  // mca.boundary_stress = patch_fit: surface automata, their fitted tensors, the pairs whose
+  // mca.boundary_stress = patch_fit: the surface automata and their fits (weights of surface n in
+  // [fit_begin_[n], fit_begin_[n + 1]); none: the fit is undefined there), the pairs whose
   // Drucker–Prager test runs after the sweep (deferred_pair_ flags them for the bond kernel).
-  std::vector<std::uint32_t> surface_automata_, deferred_pairs_;
-  std::vector<InPlaneStress> surface_stress_;
-  std::vector<std::uint8_t> deferred_pair_;
+  std::vector<std::uint32_t> surface_automata_, deferred_pairs_, fit_begin_;
+  std::vector<FitWeight> fit_weights_;
+  std::vector<std::uint8_t> deferred_pair_, surface_flag_;
 };
 
 }  // namespace cermet::mca
