@@ -926,14 +926,27 @@ void Solver::update_surface_set() {
   const auto& p = model_.pairs;
   deferred_pair_.assign(p.size(), 0);
   if (settings_.boundary_stress != BoundaryStress::PatchFit) return;
-  surface_flag_.assign(a.size(), 0);
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (is_surface_automaton(a, p, i)) {
-      surface_flag_[i] = 1;
+  // Fitted: the automata on the specimen's own boundaries (edges, pores), as long as they keep
+  // all their bonds. An automaton that lost a bond lies on a crack face or at a crack tip, where
+  // the field is not smooth over the patch (the tip's concentration is the load the next bond
+  // carries) and a linear fit would smooth it away: it keeps its face-corrected tensor
+  // (docs/theory/boundary-stress.md §4).
+  const std::size_t n = a.size();
+  const bool first = initial_links_.empty();
+  if (first) initial_links_.resize(n);
+  surface_flag_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t links = 0;
+    for (std::uint32_t s = a.slot_begin[i]; s < a.slot_begin[i + 1]; ++s)
+      links += p.state[a.slots[s] & kSlotIndexMask] == std::uint8_t(PairState::Linked);
+    if (first) initial_links_[i] = links;
+    surface_flag_[i] = links < 6;
+    if (links < 6 && links == initial_links_[i]) {
       surface_automata_.push_back(std::uint32_t(i));
       for (std::uint32_t s = a.slot_begin[i]; s < a.slot_begin[i + 1]; ++s)
         deferred_pair_[a.slots[s] & kSlotIndexMask] = 1;
     }
+  }
   for (std::size_t k = 0; k < p.size(); ++k)
     if (deferred_pair_[k] && p.state[k] == std::uint8_t(PairState::Linked))
       deferred_pairs_.push_back(std::uint32_t(k));

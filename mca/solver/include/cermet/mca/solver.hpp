@@ -111,8 +111,9 @@ class Solver {
   void rebuild_contacts();
   void apply_breaks(std::size_t first_new);
   void fail_automata_beyond_ultimate_strain();
-  /// The automata with fewer than six linked faces and the linked pairs that touch them (whose
-  /// fracture test waits for the patch fit); rebuilt when bonds break.
+  /// The automata of the specimen's own boundaries that keep all their bonds (those the patch fit
+  /// serves), the linked pairs that touch them (whose fracture test waits for the fit) and the
+  /// fit weights; rebuilt when bonds break.
   void update_surface_set();
   /// Overwrites the tensors of the surface automata with their patch fit (where it is defined;
   /// it reads interior automata only, so the order does not matter).
@@ -152,6 +153,7 @@ class Solver {
   std::vector<std::uint32_t> surface_automata_, deferred_pairs_, fit_begin_;
   std::vector<FitWeight> fit_weights_;
   std::vector<std::uint8_t> deferred_pair_, surface_flag_;
+  std::vector<std::uint8_t> initial_links_;  ///< linked faces of each automaton at the start
 };
 
 }  // namespace cermet::mca
