@@ -257,7 +257,9 @@ TEST(BoundaryStress, FirstRowUnderRefinement) {
 // A small elastic-plastic beam bent until bonds break, with the bound of the dissipation test
 // (Dissipation.NonNegativeAndNonDecreasingInBending): automata with a missing face over-state their
 // plastic release by up to 1/6, the interior by up to 3 % the other way, so
-// |residual| ≤ (share/6 + 3 %)·W_p; fracture is booked by the released bond energies.
+// |residual| ≤ (share/6 + 3 %)·W_p, the share counted at the end over the automata with a missing
+// face, crack faces included (the patch fit starts the crack earlier: 18 breaks against 3, and the
+// crack's plastic zone sits at its faces); fracture is booked by the released bond energies.
 struct LedgerRun {
   EnergyLedger e;
   double face_share = 0;
@@ -301,8 +303,10 @@ max_angle_deg = 4
     out.surface_breaks += a.slot_begin[b.i + 1] - a.slot_begin[b.i] < 6 ||
                           a.slot_begin[b.j + 1] - a.slot_begin[b.j] < 6;
   double w_face = 0;
+  // Automata with a missing face at the end: the specimen's edges and the crack's faces (the
+  // crack's plastic zone dissipates at its faces too).
   for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.slot_begin[i + 1] - a.slot_begin[i] < 6) w_face += a.plastic_work[i];
+    if (test_support::linked_count(*run.model, i) < 6) w_face += a.plastic_work[i];
   out.face_share = w_face / out.e.plastic;
   return out;
 }
@@ -310,6 +314,7 @@ max_angle_deg = 4
 TEST(BoundaryStress, EnergyBalanceWithThePatchFit) {
   const LedgerRun face = bend_small_beam("face_corrected");
   const LedgerRun fit = bend_small_beam("patch_fit");
+  std::printf("face share %.3f / %.3f\n", face.face_share, fit.face_share);
   std::printf("face_corrected: breaks %zu (surface %zu) residual/W_ext %.4f bound/W_ext %.4f\n",
               face.breaks, face.surface_breaks, face.e.balance_residual() / face.e.external_work,
               (face.face_share / 6 + 0.03) * face.e.plastic / face.e.external_work);
