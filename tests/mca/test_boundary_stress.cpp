@@ -209,10 +209,12 @@ TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
 
 // The first row around the hole at ten automata per radius, against Kirsch (uniaxial) and Lamé.
 // Face-corrected: hoop errors up to 33 % (Kirsch) and 41 % (Lamé) of the peak hoop stress,
-// measured; the patch fit: max 11.9 % / 9.5 %, RMS 4.7 % / 5.7 %. The bounds are the measured
-// values plus ~1 point (the lattice and the fit are deterministic; the margin covers compiler
-// contraction differences, 1e-3 at most). They stay above the 5 % of the task: the rows behind
-// the first are themselves 3–5 % off the smooth-hole field (docs/theory/boundary-stress.md §5).
+// measured; the patch fit: max 11.4 % / 9.1 %, RMS 4.6 % / 5.6 %, traction residual RMS 1.9 % /
+// 2.9 %. The bounds are the measured values plus about one point (the lattice and the fit are
+// deterministic; the margin covers compiler contraction differences, 1e-3 at most, and keeps the
+// test from pinning the last digit). They stay above the 5 % asked of the worst automaton: the
+// rows behind the first are themselves 4–8 % off the smooth-hole field
+// (docs/theory/boundary-stress.md §3, §5).
 TEST(BoundaryStress, FirstRowAtTenPerRadius) {
   const auto kf = hole(10, true, BoundaryStress::FaceCorrected);
   const auto kp = hole(10, true, BoundaryStress::PatchFit);
@@ -224,12 +226,12 @@ TEST(BoundaryStress, FirstRowAtTenPerRadius) {
   print("lame/fit", 10, lp);
   EXPECT_GT(kf.hoop_max, 0.30);  // the defect the fit removes is there
   EXPECT_GT(lf.hoop_max, 0.35);
-  EXPECT_LT(kp.hoop_max, 0.13);
+  EXPECT_LT(kp.hoop_max, 0.125);
   EXPECT_LT(kp.hoop_rms, 0.055);
-  EXPECT_LT(lp.hoop_max, 0.105);
+  EXPECT_LT(lp.hoop_max, 0.10);
   EXPECT_LT(lp.hoop_rms, 0.065);
-  EXPECT_LT(kp.radial_rms, 0.04);  // traction residual σ_rr, σ_rθ (measured 3.1 %, 4.3 %)
-  EXPECT_LT(lp.radial_rms, 0.05);
+  EXPECT_LT(kp.radial_rms, 0.03);  // traction residual σ_rr, σ_rθ
+  EXPECT_LT(lp.radial_rms, 0.04);
   // Interior automata are the solver's own: the fit leaves them alone.
   EXPECT_EQ(kp.interior_max, kf.interior_max);
   EXPECT_EQ(lp.interior_max, lf.interior_max);
@@ -237,7 +239,7 @@ TEST(BoundaryStress, FirstRowAtTenPerRadius) {
 
 // Refinement: 5 → 20 automata per radius. Face-corrected, the first row does not converge (RMS
 // 14 %, 10 %, 10 % for Kirsch, measured); the patch fit roughly halves its RMS from 5 to 10 and
-// holds it at 20 (10.3 %, 4.7 %, 3.4 % Kirsch), and is below the face-corrected one at each.
+// holds it at 20 (10.3 %, 4.6 %, 3.5 % Kirsch), and is below the face-corrected one at each.
 TEST(BoundaryStress, FirstRowUnderRefinement) {
   double previous = 1.0;
   for (int n : {5, 10, 20}) {
