@@ -239,7 +239,7 @@ TEST(BoundaryStress, FirstRowAtTenPerRadius) {
 
 // Refinement: 5 → 20 automata per radius. Face-corrected, the first row does not converge (RMS
 // 14 %, 10 %, 10 % for Kirsch, measured); the patch fit roughly halves its RMS from 5 to 10 and
-// holds it at 20 (10.3 %, 4.6 %, 3.5 % Kirsch), and is below the face-corrected one at each.
+// lowers it further at 20 (10.3 %, 4.6 %, 3.5 % Kirsch), below the face-corrected one at each.
 TEST(BoundaryStress, FirstRowUnderRefinement) {
   double previous = 1.0;
   for (int n : {5, 10, 20}) {
