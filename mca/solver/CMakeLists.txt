@@ -3,6 +3,7 @@
 add_library(cermet_mca
   src/bending_gauges.cpp
   src/checkpoint.cpp
+  src/boundary_stress.cpp
   src/effects.cpp
   src/interface_metrics.cpp
   src/kernel_material.cpp

@@ -58,3 +58,8 @@ cermet_add_gtest(test_mca_checkpoint
   LABELS mca cli
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_dependencies(test_mca_checkpoint cermet-mca)
+# Automaton stresses at a curved free boundary: the first row around a hole against Kirsch/Lamé.
+cermet_add_gtest(test_mca_boundary_stress
+  SOURCES test_boundary_stress.cpp
+  LIBS cermet_mca
+  LABELS unit mca)

@@ -134,6 +134,18 @@ TEST(McaCheckpoint, BendingRestartOnTwoThreadsIsBitwiseTheUninterruptedRun) {
   expect_same_run(bending_reference("two"), out);
 }
 
+TEST(McaCheckpoint, PatchFitRestartAfterBreaksIsBitwiseTheUninterruptedRun) {
+  // The patch-fit boundary stresses keep a set of fitted automata that follows the broken bonds
+  // (docs/theory/boundary-stress.md): a restart must rebuild it from the loaded bonds, or the
+  // bonds near a crack face are tested against another stress than in the uninterrupted run.
+  const std::string scene = bending_scene() + " --set mca.boundary_stress=patch_fit";
+  const fs::path ref = scratch("ckpt_patch_fit_reference"), out = scratch("ckpt_patch_fit");
+  const auto r = run(kBin, scene + " --out " + ref.string(), "ckpt_patch_fit_ref");
+  ASSERT_EQ(r.exit_code, 0) << (r.stderr_lines.empty() ? "" : r.stderr_lines.back());
+  stop_and_restart(scene, 9001, "", "", out);
+  expect_same_run(ref, out);
+}
+
 TEST(McaCheckpoint, UniaxialRestartIsBitwiseTheUninterruptedRun) {
   const fs::path ref = scratch("ckpt_uniaxial_reference"), out = scratch("ckpt_uniaxial");
   const auto r = run(kBin, uniaxial_scene() + " --out " + ref.string(), "ckpt_uniaxial_ref");
