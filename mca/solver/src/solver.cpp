@@ -364,9 +364,15 @@ void Solver::checkpoint_state(StateStream& s) {
   if (ux_at_rebuild_.size() != n || uy_at_rebuild_.size() != n ||
       grip_fx_.size() != prescribed_.size() || grip_fy_.size() != prescribed_.size())
     throw std::runtime_error("solver state of another model");
-  // The patch-fit boundary set (boundary_stress.cpp) follows the loaded bonds; the links each
-  // automaton started with were counted when this solver was built on the fresh model.
-  if (s.loading()) update_surface_set();
+  // The patch-fit boundary set and its weights (boundary_stress.cpp): saved, not rebuilt, since
+  // the weights come from the positions at the last break, not at the checkpoint.
+  s.io(surface_automata_);
+  s.io(deferred_pairs_);
+  s.io(fit_begin_);
+  s.io(fit_weights_);
+  s.io(deferred_pair_);
+  s.io(surface_flag_);
+  s.io(initial_links_);
 }
 
 void Solver::run_steps(long count) {
