@@ -7,7 +7,8 @@ add_library(cermet_compare STATIC
   ${CMAKE_CURRENT_LIST_DIR}/compare/fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/curves.cpp
   ${CMAKE_CURRENT_LIST_DIR}/compare/plastic_zone.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/compare/comparison.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/compare/comparison.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/compare/checks.cpp)
 target_include_directories(cermet_compare PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(cermet_compare PUBLIC cermet_mixture PRIVATE cermet_warnings)
 

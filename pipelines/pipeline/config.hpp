@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cermet/io/parameters.hpp"
+#include "compare/checks.hpp"
 #include "compare/comparison.hpp"
 
 namespace cermet::pipeline {
@@ -18,16 +19,8 @@ const std::vector<std::string>& stage_order();
 /// The stages `stage` reads outputs of.
 std::vector<std::string> stage_needs(const std::string& stage);
 
-struct Tolerances {
-  double max_relative_l2 = 0.15;
-  double min_correlation = 0.9;
-  double min_gradient_ratio = 1.5;
-  double max_modulus_difference = 0.05;
-  double max_stiffness_difference = 0.05;
-  double min_plastic_iou = 0.5;
-  double max_load_difference = 0.10;
-  double max_hardening_slope_difference = 0.25;
-};
+/// The comparison's tolerances ([compare] keys; compare/checks.hpp).
+using Tolerances = compare::CheckTolerances;
 
 struct Config {
   std::vector<std::string> stages;      ///< listed, in data-flow order

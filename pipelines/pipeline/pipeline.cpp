@@ -20,6 +20,7 @@
 #include "cermet/mixture/mixing.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 #include "cermet/structure/structure_parameters.hpp"
+#include "compare/checks.hpp"
 #include "compare/comparison.hpp"
 #include "pipeline/config.hpp"
 #include "pipeline/derived_inputs.hpp"
@@ -364,55 +365,15 @@ StagePlan Driver::plan_compare() {
                                             stage_dir("structure") / k / "phase_map.h5",
                                             config_.bending, out.staging_dir() / k);
       bending[k]["files"]["fields"] = k + "/fields.csv";
-      const auto& s = bending[k]["sigma_int"];
-      const std::string l = num(params_.real("compare.smoothing_length_d"));
-      checks.push_back(compare::make_check(
-          "sigma_int relative L2, MCA vs FE, " + k, s.value("relative_l2", NAN),
-          "<=", tol.max_relative_l2,
-          "the pre-fracture stress-intensity maps of the two solvers agree after "
-          "smoothing "
-          "at " +
-              l + " d (the MCA value is an automaton average) away from the load points"));
-      checks.push_back(compare::make_check("sigma_int Pearson correlation, MCA vs FE, " + k,
-                                           s.value("pearson", NAN), ">=", tol.min_correlation,
-                                           "the two maps put the highs and lows in the "
-                                           "same places"));
-      // The plastic zones are compared where the scene is elastic-plastic (an elastic run has
-      // none in either solver, and nothing to compare).
-      const auto& plastic = bending[k]["plastic"];
-      if (plastic.is_object() && params_.boolean("effects.plasticity")) {
-        const auto iou = plastic["compared_region"]["intersection_over_union"];
-        checks.push_back(compare::make_check(
-            "plastic zone intersection over union, MCA vs FE, " + k,
-            iou.is_number() ? iou.get<double>() : NAN, ">=", tol.min_plastic_iou,
-            "both solvers yield in the same places: zones whose boundaries differ by about the "
-            "smoothing length on a zone a few smoothing lengths wide overlap by IoU ~0.5; "
-            "no plastic point in either solver leaves nothing to compare (fails)"));
-      }
-      const auto load = bending[k]["load_curve"]["relative_difference_at_angle"];
-      checks.push_back(compare::make_check(
-          "mandrel force at the comparison angle |MCA / FE - 1|, " + k,
-          load.is_number() ? std::abs(load.get<double>()) : NAN, "<=", tol.max_load_difference,
-          "the same map carries the same load: the RVE modulus check allows 5 % between the "
-          "solvers' elasticity, and the MCA's dynamic load rings about the quasi-static one by "
-          "up to ~6 % at the default speed (docs/theory/loading-rate.md)"));
+      compare::add_bending_checks(checks, k, bending[k], tol,
+                                  num(params_.real("compare.smoothing_length_d")),
+                                  params_.boolean("effects.plasticity"));
     }
     results["bending"] = bending;
     if (bending.contains("narrow") && bending.contains("wide")) {
       results["interface_gradient_ratio"] =
           compare::interface_gradient_ratios(bending["narrow"], bending["wide"]);
-      const auto& r = results["interface_gradient_ratio"];
-      const auto ratio_check = [&](const char* key, const std::string& what) {
-        const auto v = r[key]["ratio_narrow_to_wide"];
-        checks.push_back(compare::make_check(
-            "interface gradient narrow / wide, " + what, v.is_number() ? v.get<double>() : NAN,
-            ">=", tol.min_gradient_ratio,
-            "paper Fig. 8: a wide graded zone lowers the stress gradient at the interface 2-3x; "
-            "checked at >= 1.5x in MCA and FE alike (the one operator, the same derivative "
-            "length and paths for both fields)"));
-      };
-      ratio_check("mca", "MCA field (median of path maxima)");
-      ratio_check("fe", "FE field (median of path maxima)");
+      compare::add_gradient_ratio_checks(checks, results["interface_gradient_ratio"], tol);
     }
     if (config_.rve) {
       json rve = json::object();
@@ -421,19 +382,7 @@ StagePlan Driver::plan_compare() {
           params_.real("rve.slope_fit_start") * params_.real("rve.max_strain");
       for (const auto& k : config_.interfaces) {
         rve[k] = compare::compare_rve(mca / ("rve_" + k), fe / ("rve_" + k), rs);
-        const auto d = rve[k]["youngs_modulus_GPa"]["relative_difference"];
-        checks.push_back(compare::make_check(
-            "RVE effective Young's modulus |MCA / FE - 1|, " + k,
-            d.is_number() ? std::abs(d.get<double>()) : NAN, "<=", tol.max_modulus_difference,
-            "the MCA reproduces the homogenised elastic response of the same window"));
-        const auto dh = rve[k]["hardening_slope_GPa"]["relative_difference"];
-        checks.push_back(compare::make_check(
-            "RVE hardening slope |MCA / FE - 1|, " + k,
-            dh.is_number() ? std::abs(dh.get<double>()) : NAN,
-            "<=", tol.max_hardening_slope_difference,
-            "the slope after yield is ~3 % of the modulus (8-13 GPa against ~300 GPa), a small "
-            "difference of stresses: the 5 % modulus tolerance and the MCA's yielding of whole "
-            "automata (a binder ligament yields in steps of one automaton) widen it to 25 %"));
+        compare::add_rve_checks(checks, k, rve[k], tol);
       }
       if (rve.contains("narrow") && rve.contains("wide")) {
         const auto slope = [&](const char* k, const char* who) {
@@ -470,13 +419,7 @@ StagePlan Driver::plan_compare() {
             {"poisson_ratio", e.poisson_ratio},
             {"shear_modulus_rve_GPa", e.shear_modulus_rve_Pa * 1e-9},
             {"shear_modulus_isotropic_GPa", e.shear_modulus_isotropic_Pa * 1e-9}};
-        const auto r = ms[k]["ratio_fe_to_mca"];
-        checks.push_back(compare::make_check(
-            "multiscale bending stiffness |FE homogeneous / MCA - 1|, " + k,
-            r.is_number() ? std::abs(r.get<double>() - 1.0) : NAN,
-            "<=", tol.max_stiffness_difference,
-            "the RVE's effective properties predict the heterogeneous specimen's initial "
-            "bending stiffness"));
+        compare::add_multiscale_check(checks, k, ms[k], tol);
       }
       results["multiscale"] = ms;
     }
