@@ -30,6 +30,7 @@
 #include <sstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "elastoplastic.h"
 #include "postprocess.h"
 #include "problems.h"
@@ -515,6 +516,7 @@ nlohmann::json BendingProblem::run(const std::filesystem::path& dir) {
           << sf * 1e-6 << ',' << sf / sigma_t << ',' << p.support_reaction_N_per_m << ','
           << p.newton_iterations << ',' << p.plastic_area_fraction << '\n';
     }
+    io::check_written(csv, dir / "load_curve.csv");
   }
   j["newton"] = describe_newton();
   j["timings"] = timings_.to_json();

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/mixture/phase_map_io.hpp"
 #include "compare/curves.hpp"
 #include "compare/plastic_zone.hpp"
@@ -98,7 +99,7 @@ void write_fields_csv(const fs::path& file, const Grid& g, const SmoothedFields&
                            f.mca_eq_plastic_strain[k], f.fe_eq_plastic_strain[k]);
       out << buf << '\n';
     }
-  if (!out) throw io::InputError(io::input_message(file.string(), "output", "cannot write", ""));
+  io::check_written(out, file);
 }
 
 /// Values of a field in MPa as Pa (NaN stays NaN).

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/mca/lattice.hpp"
 #include "compare/table.hpp"
 
@@ -54,9 +55,7 @@ void write_sample_points(const fs::path& mca_state_csv, const fs::path& points_c
     std::snprintf(buf, sizeof buf, "%.6f,%.6f\n", x[k], y[k]);
     out << buf;
   }
-  if (!out)
-    throw io::InputError(io::input_message(points_csv.string(), "fe.sample_points",
-                                           "cannot be written", "a writable --out folder"));
+  io::check_written(out, points_csv);
 }
 
 EffectiveElasticity effective_elasticity(const nlohmann::json& summary, scene::PlaneModel plane) {

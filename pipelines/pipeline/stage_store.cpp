@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/io/staged_output.hpp"
 
 namespace cermet::pipeline {
@@ -54,7 +55,9 @@ void StageStore::reset() const {
   if (ec)
     throw io::InputError(io::input_message(
         dir_.string(), "--out", "cannot be created: " + ec.message(), "a writable folder"));
-  std::ofstream(dir_ / kMarker) << "made by cermet-pipeline; emptied when the stage reruns\n";
+  std::ofstream marker(dir_ / kMarker);
+  marker << "made by cermet-pipeline; emptied when the stage reruns\n";
+  io::check_written(marker, dir_ / kMarker);
 }
 
 void StageStore::commit(const nlohmann::json& record) const {

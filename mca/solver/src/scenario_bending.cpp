@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "cermet/io/errors.hpp"
+#include "cermet/io/output_file.hpp"
 #include "cermet/mca/bending_gauges.hpp"
 #include "cermet/mca/interface_metrics.hpp"
 #include "cermet/mca/load_program.hpp"
@@ -506,12 +507,14 @@ class BendingScenario : public Scenario {
 
   void write_outputs(const Solver&, const io::StagedOutput& out) const override {
     if (comparison_rows_.empty()) return;
-    std::ofstream f(out.file("stress_at_comparison_angle.csv"));
+    const auto file = out.file("stress_at_comparison_angle.csv");
+    std::ofstream f(file);
     f << "# state at bending angle " << comparison_["bending_angle_deg"].get<double>()
       << " deg (bending.comparison_angle_deg)\n"
       << "x_ref_um,y_ref_um,x_um,y_um,sigma_int_MPa,sxx_MPa,syy_MPa,sxy_MPa,phase,tic_fraction,"
          "particle_id,eq_plastic_strain\n"
       << comparison_rows_;
+    io::check_written(f, file);
   }
 
  private:

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "cermet/io/output_file.hpp"
 #include "cermet/mixture/nearest_particle.hpp"
 
 namespace cermet::mixture {
@@ -336,7 +337,7 @@ nlohmann::json to_json(const InterfaceGradientResult& r) {
 
 void write_gradient_paths_csv(const std::filesystem::path& file, const InterfaceGradientResult& r) {
   std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  io::check_written(out, file);
   out << std::setprecision(8);
   out << "# interface-gradient paths (docs/theory/interface-gradient.md): h = "
       << r.settings.length_scale_m * 1e6 << " um, s from " << -r.settings.inside_m * 1e6 << " to "
