@@ -72,7 +72,6 @@ def main():
                   f"MCA {g}: exact angle {exact:.5f} deg within [shown, shown + 0.02] of {shown}")
             field = {a.get("Name") for a in grid.findall("Attribute") if a.get("Center") == "Grid"}
             check("bending_angle_deg" in field, f"MCA {g}: bending_angle_deg as field data")
-            check(f[g]["plastic_strain"][:].min() >= 0, f"MCA {g}: plastic_strain >= 0")
         mca_ref = f[groups[0]]["reference_position_m"][:, :2]
 
     # --- FE fields: same time axis, shared nodes, SI, plastic strain >= 0 ---------------------

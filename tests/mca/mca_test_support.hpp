@@ -37,6 +37,25 @@ grip_width_um = 0.3
 ramp_time_ns = 20
 )";
 
+/// A small composite beam for bending (40 × 8 µm, 50 % TiC discs of 3 µm, d = 0.4 µm), ending
+/// inside [mca] so that a test appends its own [mca] keys and its [bending] section: the beam of
+/// the dissipation and boundary-stress energy tests.
+inline constexpr const char* kSmallCompositeBeamScene = R"(
+[scene]
+kind = bending
+[specimen]
+width_um = 40
+height_um = 8
+[structure]
+pixel_um = 0.1
+seed = 1
+tic_fraction = 0.5
+particle_diameter_um = 3.0
+min_gap_um = 0.3
+[mca]
+automaton_size_um = 0.4
+)";
+
 /// The largest |E(t) − E(0)| / E(0) of the total mechanical energy over `steps` steps, sampled
 /// every `every` steps: the stability measure of the time-step tests (a stable step keeps it
 /// bounded, an unstable one grows it exponentially).

@@ -17,6 +17,20 @@ using cermet::mca::test_support::HoleProblem;
 
 namespace {
 
+/// A map of `top` over `bottom`, the two meeting at y = cut_m (pixels by their centres).
+mixture::PhaseMap layered_map(const scene::Specimen& s, double pixel_m, double cut_m,
+                              mixture::Phase bottom, double bottom_tic_fraction, mixture::Phase top,
+                              double top_tic_fraction) {
+  mixture::PhaseMap map = homogeneous_map(s, pixel_m, top, top_tic_fraction);
+  for (int iy = 0; iy < map.ny; ++iy)
+    for (int ix = 0; ix < map.nx; ++ix)
+      if (map.y_centre(iy) < cut_m) {
+        map.phase[map.index(ix, iy)] = std::uint8_t(bottom);
+        map.tic_fraction[map.index(ix, iy)] = static_cast<float>(bottom_tic_fraction);
+      }
+  return map;
+}
+
 void print(const char* name, int per_radius, const test_support::HoleErrors& e) {
   std::printf(
       "%-14s n/a=%2d first_row=%4d hoop max %.4f rms %.4f | radial max %.4f rms %.4f | rows 1-3 "
@@ -140,13 +154,8 @@ TEST(BoundaryStress, PatchFitRefusesAPatchThatDoesNotPinTheField) {
   const double row = lattice.geometry.row_spacing_m();
   // Binder rows 0 and 1, TiC above: the binder's surface row has one interior row behind it.
   const double cut = lattice.y0_m + 1.5 * row;
-  mixture::PhaseMap map = homogeneous_map(s, d / 8, mixture::Phase::TiC, 1.0);
-  for (int iy = 0; iy < map.ny; ++iy)
-    for (int ix = 0; ix < map.nx; ++ix)
-      if (map.y_centre(iy) < cut) {
-        map.phase[map.index(ix, iy)] = std::uint8_t(mixture::Phase::Binder);
-        map.tic_fraction[map.index(ix, iy)] = 0.0f;
-      }
+  const mixture::PhaseMap map =
+      layered_map(s, d / 8, cut, mixture::Phase::Binder, 0.0, mixture::Phase::TiC, 1.0);
   ModelOptions mo;
   mo.automaton_size_m = d;
   Model m =
@@ -174,13 +183,8 @@ TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
   const HexLattice lattice = HexLattice::fill_rectangle(W, H, d);
   const double row = lattice.geometry.row_spacing_m();
   const double cut = lattice.y0_m + 2.5 * row;  // rows 0, 1, 2: TiC
-  mixture::PhaseMap map = homogeneous_map(s, d / 8, mixture::Phase::Binder, 0.0);
-  for (int iy = 0; iy < map.ny; ++iy)
-    for (int ix = 0; ix < map.nx; ++ix)
-      if (map.y_centre(iy) < cut) {
-        map.phase[map.index(ix, iy)] = std::uint8_t(mixture::Phase::TiC);
-        map.tic_fraction[map.index(ix, iy)] = 1.0f;
-      }
+  const mixture::PhaseMap map =
+      layered_map(s, d / 8, cut, mixture::Phase::TiC, 1.0, mixture::Phase::Binder, 0.0);
   ModelOptions mo;
   mo.automaton_size_m = d;
   const mixture::Material binder = test_support::elastic_material(210e9, 0.3);
@@ -268,21 +272,7 @@ struct LedgerRun {
   std::size_t breaks = 0, surface_breaks = 0;  ///< all, and those at an automaton with a free face
 };
 LedgerRun bend_small_beam(const char* boundary_stress) {
-  std::string ini = R"(
-[scene]
-kind = bending
-[specimen]
-width_um = 40
-height_um = 8
-[structure]
-pixel_um = 0.1
-seed = 1
-tic_fraction = 0.5
-particle_diameter_um = 3.0
-min_gap_um = 0.3
-[mca]
-automaton_size_um = 0.4
-boundary_stress = )";
+  std::string ini = std::string(test_support::kSmallCompositeBeamScene) + "boundary_stress = ";
   ini += boundary_stress;
   ini += R"(
 [bending]

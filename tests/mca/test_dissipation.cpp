@@ -172,20 +172,7 @@ TEST(Dissipation, BinderLoadUnloadReloadFollowsLinearHardening) {
 // A small composite beam (40 × 8 μm, 50 % TiC, d = 0.4 μm) bent to 2°: the binder yields under
 // the cylinders and in the span.
 TEST(Dissipation, NonNegativeAndNonDecreasingInBending) {
-  SceneRun run(scene(R"(
-[scene]
-kind = bending
-[specimen]
-width_um = 40
-height_um = 8
-[structure]
-pixel_um = 0.1
-seed = 1
-tic_fraction = 0.5
-particle_diameter_um = 3.0
-min_gap_um = 0.3
-[mca]
-automaton_size_um = 0.4
+  SceneRun run(scene(std::string(test_support::kSmallCompositeBeamScene) + R"(
 [bending]
 span_um = 36
 support_radius_um = 3
