@@ -48,7 +48,7 @@ int bench(const cli::CommonOptions& opts, const io::Parameters& p, long steps, s
     mca::Solver solver(model, st);
     solver.run_steps(steps);
     double loop = 0;
-    for (double s : solver.phase_seconds()) loop += s;
+    for (double s : solver.stage_seconds()) loop += s;
     const double rate = double(steps) * double(model.automaton_count()) / loop;
     const double bytes = double(model.memory_bytes()) / double(model.automaton_count());
     std::printf(

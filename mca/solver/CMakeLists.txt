@@ -20,17 +20,26 @@ add_library(cermet_mca
   src/snapshot_writer.cpp
   src/solver.cpp
   src/stability.cpp
+  src/stages/automaton_update.cpp
+  src/stages/contacts.cpp
+  src/stages/cylinders.cpp
+  src/stages/integration.cpp
   src/stages/lattice_kernels.cpp
   src/stages/lattice_runs.cpp
+  src/stages/neighbour_lists.cpp
   src/state.cpp
   src/uniaxial.cpp
   src/velocity_program.cpp
   src/wavefront.cpp)
 # The time step's remaining loops gather automaton data through pair indices. Auto-vectorised
 # (AVX-512 gathers) they ran 1.2-2x slower than scalar on this machine's CPU (pair update 0.97 s vs
-# 0.53 s, 1000 steps of 118 322 pairs, cermet-mca --bench), so solver.cpp is compiled scalar; the
-# lattice stages (src/stages/lattice_kernels.cpp) loop over unit-stride runs and are vectorised.
-set_source_files_properties(src/solver.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
+# 0.53 s, 1000 steps of 118 322 pairs, cermet-mca --bench), so solver.cpp and the stages that loop
+# through indices are compiled scalar; the lattice stages (src/stages/lattice_kernels.cpp) loop
+# over unit-stride runs and are vectorised.
+set_source_files_properties(src/solver.cpp src/stages/automaton_update.cpp src/stages/contacts.cpp
+                            src/stages/cylinders.cpp src/stages/integration.cpp
+                            src/stages/neighbour_lists.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 target_include_directories(cermet_mca PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -56,11 +56,6 @@ std::string num(double v) {
   return buf;
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 /// One run of a stage: a child process of a contract executable with its own scene.
 struct RunSpec {
   std::string name;     ///< its folder under the stage

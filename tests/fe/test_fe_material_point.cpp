@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/materials.hpp"
 #include "cermet/fe/material_point.hpp"
 #include "cermet/mixture/material.hpp"
 
@@ -14,18 +15,7 @@ using scene::PlaneModel;
 
 namespace {
 
-mixture::Material nicr() {
-  mixture::Material m;
-  m.name = "NiCr";
-  m.youngs_modulus_Pa = 210e9;
-  m.poisson_ratio = 0.3;
-  m.density_kg_per_m3 = 8400;
-  m.yield_stress_Pa = 350e6;
-  m.tangent_modulus_Pa = 2e9;
-  m.compressive_strength_Pa = 2100e6;
-  m.strength_ratio = 3;
-  return m;
-}
+using test_materials::nicr;
 
 /// Largest |C_alg − C_fd| relative to the largest entry of C_alg.
 double tangent_error(const fe::PointMaterial& m, PlaneModel plane, const Mandel4& strain,

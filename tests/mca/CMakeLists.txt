@@ -63,3 +63,10 @@ cermet_add_gtest(test_mca_boundary_stress
   SOURCES test_boundary_stress.cpp
   LIBS cermet_mca
   LABELS unit mca)
+# The stages of the time step one by one, against hand-computed values (reads the solver's
+# private stage headers).
+cermet_add_gtest(test_mca_stages
+  SOURCES test_stages.cpp
+  LIBS cermet_mca
+  LABELS unit mca)
+target_include_directories(test_mca_stages PRIVATE ${PROJECT_SOURCE_DIR}/mca/solver/src)

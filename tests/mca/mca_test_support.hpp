@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/materials.hpp"
 #include "cermet/io/parameters.hpp"
 #include "cermet/mca/model.hpp"
 #include "cermet/mca/run_scene.hpp"
@@ -108,24 +109,9 @@ inline mixture::Material elastic_material(double E_Pa, double nu, double rho = 8
   return m;
 }
 
-inline mixture::Material nicr() {
-  mixture::Material m = elastic_material(210e9, 0.30, 8400);
-  m.name = "NiCr";
-  m.yield_stress_Pa = 350e6;
-  m.tangent_modulus_Pa = 2e9;
-  m.ultimate_strain = 0.25;
-  m.compressive_strength_Pa = 2100e6;
-  m.strength_ratio = 3;
-  return m;
-}
-
-inline mixture::Material tic() {
-  mixture::Material m = elastic_material(450e9, 0.19, 4920);
-  m.name = "TiC";
-  m.compressive_strength_Pa = 10000e6;
-  m.strength_ratio = 5;
-  return m;
-}
+/// The binder and the ceramic of data/materials (tests/support/materials.hpp).
+inline mixture::Material nicr() { return test_materials::nicr(); }
+inline mixture::Material tic() { return test_materials::tic(); }
 
 /// Law whose binder is `binder` and ceramic is `ceramic`.
 inline mixture::MaterialLaw law_of(const mixture::Material& binder,

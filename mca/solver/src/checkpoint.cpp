@@ -165,7 +165,7 @@ std::string model_fingerprint(const Model& m) {
   f.add(p.i);
   f.add(p.j);
   f.add(p.compressive_strength_Pa);
-  f.add(p.strength_ratio);
+  f.add(p.compression_tension_ratio);
   f.add(p.type);
   for (const KernelMaterial& k : m.materials)
     for (const double x : {k.youngs_modulus_Pa, k.poisson_ratio, k.density_kg_per_m3,

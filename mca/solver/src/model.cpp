@@ -175,7 +175,7 @@ Model build_model(const mixture::PhaseMap& map, const mixture::MaterialLaw& law,
     const auto strength = law.bond(ci, cj, model.source_materials[a.material[i]],
                                    model.source_materials[a.material[j]]);
     p.compressive_strength_Pa[k] = strength.compressive_strength_Pa;
-    p.strength_ratio[k] = strength.strength_ratio;
+    p.compression_tension_ratio[k] = strength.strength_ratio;
     p.type[k] = static_cast<std::uint8_t>(mixture::classify_pair(ci, cj));
     p.state[k] = static_cast<std::uint8_t>(PairState::Linked);
   }

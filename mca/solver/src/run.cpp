@@ -249,10 +249,10 @@ nlohmann::json run_simulation(Model& model, Scenario& scenario, const RunConfig&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   double loop_s = 0;
   nlohmann::json phases;
-  const auto ph = solver.phase_seconds();
-  for (int k = 0; k < int(Phase::Count); ++k) {
+  const auto ph = solver.stage_seconds();
+  for (int k = 0; k < int(StepStage::Count); ++k) {
     loop_s += ph[std::size_t(k)];
-    phases[to_string(Phase(k))] = ph[std::size_t(k)];
+    phases[to_string(StepStage(k))] = ph[std::size_t(k)];
   }
   return {
       {"scene", scenario.name()},

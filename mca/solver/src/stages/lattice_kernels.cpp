@@ -316,7 +316,7 @@ void linked_bond_forces(const BondForceView& v, const PairRun* first, const Pair
     const double* __restrict q_j = v.q_j + k0;
     const double* __restrict pnx = v.nx + k0;
     const double* __restrict pny = v.ny + k0;
-    const double* __restrict ratio = v.strength_ratio + k0;
+    const double* __restrict ratio = v.compression_tension_ratio + k0;
     const double* __restrict sc = v.compressive_strength_Pa + k0;
     double* __restrict sigma = v.sigma + k0;
     double* __restrict tau = v.tau + k0;

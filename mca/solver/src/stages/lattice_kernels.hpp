@@ -78,7 +78,7 @@ struct BondForceView {
   const double *sxx, *syy, *sxy, *szz;
   // per pair
   const std::uint8_t* state;
-  const double *q_i, *q_j, *nx, *ny, *strength_ratio, *compressive_strength_Pa;
+  const double *q_i, *q_j, *nx, *ny, *compression_tension_ratio, *compressive_strength_Pa;
   double *sigma, *tau, *fx, *fy, *torque_i, *torque_j;
   /// 1 where the solver must finish the pair: unlinked (contact), or its bond breaks now.
   std::uint8_t* needs_finish;

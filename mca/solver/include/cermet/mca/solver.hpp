@@ -1,12 +1,14 @@
 #pragma once
 // The explicit MCA solver: velocity Verlet (kick–drift–kick) for translations and spins, with the
-// time step split into named phases (after LAMMPS's Verlet::run), each timed:
+// time step split into named stages (after LAMMPS's Verlet::run), each timed (StepStage):
 //   drift → pair kinematics → mean-stress increments → pair elastic update → automaton tensors and
-//   plasticity → bond forces and fracture → contacts → rigid bodies → gather → kick.
-// The first six run fused, chunk by chunk, in one sweep over the automata (wavefront.hpp).
-// Effects are decided once (docs/theory/file-contract.md §5): plasticity, fracture, rotation and
-// the plane model select one of 16 compiled kernels; contact, friction and damping are phases that
-// are skipped when off.
+//   plasticity → bond forces and fracture → contacts → rigid bodies → gather → kick → grips.
+// The first six run fused, chunk by chunk, in one sweep over the automata (wavefront.hpp); the
+// stage functions are in src/stages/. Effects are decided once (docs/theory/file-contract.md §5):
+// plasticity, fracture, rotation and the plane model select one of 16 compiled kernels for the
+// lattice stages (the others are compiled per rotation only); damping selects a compiled variant
+// of the kicks. Contact and friction cost nothing until something breaks: cell-list contacts
+// start with the first break, and the unlinked lattice pairs are the few the bond kernel flags.
 #include <array>
 #include <chrono>
 #include <memory>
@@ -47,7 +49,8 @@ struct SolverSettings {
   BoundaryStress boundary_stress = BoundaryStress::FaceCorrected;
 };
 
-enum class Phase : int {
+/// The stages of one time step, for the timers.
+enum class StepStage : int {
   Drift,
   Kinematics,
   MeanStress,
@@ -61,10 +64,14 @@ enum class Phase : int {
   Fracture,
   Count
 };
-const char* to_string(Phase p);
+const char* to_string(StepStage p);
 
 struct LatticeRuns;
 class Wavefront;
+namespace stages {
+struct StepClock;
+struct FlaggedPairContext;
+}  // namespace stages
 class StateStream;
 
 class Solver {
@@ -81,6 +88,7 @@ class Solver {
   double time_step_s() const { return dt_; }
   /// Factor of the prescribed velocities now: the ramp (0…1), or the velocity program's f(t).
   double load_factor() const;
+  double load_factor_at(double t_s) const;  ///< the same at time t
 
   /// Recomputes kinetic and elastic energy and checks for NaN and blow-up (io::NumericalError).
   const EnergyLedger& update_energy();
@@ -92,8 +100,8 @@ class Solver {
   /// their prescribed velocity, summed in id order.
   std::array<double, 2> group_reaction(int group) const;
 
-  /// Wall-clock seconds spent per phase so far.
-  std::array<double, std::size_t(Phase::Count)> phase_seconds() const { return phase_s_; }
+  /// Wall-clock seconds spent per stage so far.
+  std::array<double, std::size_t(StepStage::Count)> stage_seconds() const { return stage_time_s_; }
   std::string timing_report() const;
 
   Model& model() { return model_; }
@@ -113,8 +121,28 @@ class Solver {
   void checkpoint_state(StateStream& stream);
 
  private:
+  // Construction, in order: Δt from the stability limit, the compiled kernel of the effects, the
+  // chunks and unit-stride runs of the fused sweep, the per-automaton copies of material constants
+  // and the list of prescribed automata.
+  void set_time_step();
+  void select_kernel();
+  void build_sweep();
+  void cache_automaton_constants();
   template <class Flags>
   void step_impl();
+  // The stages of step_impl (solver.cpp), in step order.
+  template <class Flags>
+  void fused_sweep(double load_factor_mid);
+  template <bool Rotation, bool PlaneStrain>
+  void test_deferred_bonds();
+  template <bool UltimateStrain>
+  void record_breaks();
+  bool neighbour_lists_stale() const;
+  template <bool Rotation>
+  void gather_and_kick(double load_factor_new);
+  double friction_coefficient() const;  ///< μ, 0 with effects.friction off
+  stages::StepClock step_clock() const;
+  stages::FlaggedPairContext flagged_pair_context();
   void rebuild_contacts();
   void apply_breaks(std::size_t first_new);
   void fail_automata_beyond_ultimate_strain();
@@ -134,7 +162,7 @@ class Solver {
   void (Solver::*kernel_)() = nullptr;
   EnergyLedger energy_;
   std::vector<BreakEvent> breaks_;
-  std::array<double, std::size_t(Phase::Count)> phase_s_{};
+  std::array<double, std::size_t(StepStage::Count)> stage_time_s_{};
   // Cell-list bookkeeping: displacement since the last rebuild.
   std::vector<double> ux_at_rebuild_, uy_at_rebuild_;
   std::vector<double> ext_fx_, ext_fy_, ext_torque_;  // rigid-body forces on automata
@@ -143,8 +171,8 @@ class Solver {
   std::vector<std::size_t> chunk_begin_;               ///< chunk_count_ + 1 automaton offsets
   std::vector<std::size_t> pair_chunk_begin_;          ///< chunk_count_ + 1 pair offsets
   std::vector<std::vector<BreakEvent>> chunk_breaks_;  ///< this step's breaks, per chunk
-  std::vector<double> chunk_move2_;  ///< largest squared move since the last rebuild, per chunk
-  std::vector<double> stage_s_;      ///< per thread and stage, seconds of the current sweep
+  std::vector<double> chunk_move2_;    ///< largest squared move since the last rebuild, per chunk
+  std::vector<double> sweep_stage_s_;  ///< per thread and stage, seconds of the current sweep
   std::unique_ptr<Wavefront> wavefront_;
   std::vector<std::uint32_t> ext_touched_;  ///< automata a cylinder pushes this step (sorted)
   bool any_plastic_ = false;

@@ -18,7 +18,22 @@ enum Motion : std::uint8_t {
   kFixedSpin = 4,    ///< no rotation
 };
 
-struct AutomatonArrays {
+/// for_each_field(f) of a structure of arrays on const and non-const objects alike, from the one
+/// list of its fields (Derived::for_each_field_of): what resize(), the memory figure, the
+/// checkpoint and the tests iterate.
+template <class Derived>
+struct FieldList {
+  template <class F>
+  void for_each_field(F&& f) {
+    Derived::for_each_field_of(static_cast<Derived&>(*this), f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    Derived::for_each_field_of(static_cast<const Derived&>(*this), f);
+  }
+};
+
+struct AutomatonArrays : FieldList<AutomatonArrays> {
   // Kinematics. Position = reference + displacement: differences of small displacements keep
   // the pair kinematics accurate to round-off at any specimen size.
   std::vector<double> ref_x, ref_y;                   ///< reference centre (m)
@@ -69,16 +84,8 @@ struct AutomatonArrays {
 
   /// Calls f(name, vector, initial value) for every per-automaton array (not the adjacency, which
   /// build_model makes): the one list that resize(), the memory figure and the checkpoint use.
-  template <class F>
-  void for_each_field(F&& f) {
-    for_each_field_of(*this, f);
-  }
-  template <class F>
-  void for_each_field(F&& f) const {
-    for_each_field_of(*this, f);
-  }
-
  private:
+  friend FieldList;
   template <class Self, class F>
   static void for_each_field_of(Self& a, F& f) {
     f("ref_x", a.ref_x, 0.0);
@@ -133,14 +140,17 @@ inline constexpr std::uint32_t kSlotIndexMask = 0x7fffffffu;
 
 enum class PairState : std::uint8_t { Linked = 0, Unlinked = 1 };
 
-struct PairArrays {
+struct PairArrays : FieldList<PairArrays> {
   std::vector<std::uint32_t> i, j;
   std::vector<double> q_i, q_j;    ///< centre-to-contact distances (m); r = q_i + q_j
   std::vector<double> sigma, tau;  ///< specific normal and shear force (Pa), equal on both sides
   std::vector<double> nx, ny;      ///< unit normal i → j (current)
   std::vector<double> dl;  ///< unlinked pairs: this step's tangential relative displacement (m)
-  std::vector<double> deps_i, deps_j;  ///< predictor side strains of this step
-  std::vector<double> compressive_strength_Pa, strength_ratio;  ///< σ_c, a of the bond
+  std::vector<double> deps_i, deps_j;           ///< predictor side strains of this step
+  std::vector<double> compressive_strength_Pa;  ///< σ_c of the bond
+  /// a = σ_c/σ_t of the bond (Drucker–Prager; not the scene's interface.strength_ratio
+  /// σ_t^bound/σ_t^NiCr).
+  std::vector<double> compression_tension_ratio;
   std::vector<double> contact_gap_m;  ///< unlinked: unstressed contact distance r0
   std::vector<std::uint8_t> state;    ///< PairState
   std::vector<std::uint8_t> type;     ///< mixture::PairType
@@ -155,16 +165,8 @@ struct PairArrays {
 
   /// Calls f(name, vector, initial value) for every per-pair array: the one list of resize(), the
   /// memory figure and the checkpoint.
-  template <class F>
-  void for_each_field(F&& f) {
-    for_each_field_of(*this, f);
-  }
-  template <class F>
-  void for_each_field(F&& f) const {
-    for_each_field_of(*this, f);
-  }
-
  private:
+  friend FieldList;
   template <class Self, class F>
   static void for_each_field_of(Self& p, F& f) {
     f("i", p.i, std::uint32_t(0));
@@ -179,7 +181,7 @@ struct PairArrays {
     f("deps_i", p.deps_i, 0.0);
     f("deps_j", p.deps_j, 0.0);
     f("compressive_strength_Pa", p.compressive_strength_Pa, 0.0);
-    f("strength_ratio", p.strength_ratio, 0.0);
+    f("compression_tension_ratio", p.compression_tension_ratio, 0.0);
     f("contact_gap_m", p.contact_gap_m, 0.0);
     f("state", p.state, std::uint8_t(0));
     f("type", p.type, std::uint8_t(0));
@@ -192,7 +194,7 @@ struct PairArrays {
 };
 
 /// Unlinked contacts between automata that are not lattice neighbours, found by the cell list.
-struct ContactArrays {
+struct ContactArrays : FieldList<ContactArrays> {
   std::vector<std::uint32_t> i, j;               ///< i < j, sorted
   std::vector<double> tau;                       ///< tangential history (friction)
   std::vector<double> fx, fy, torque;            ///< force on i, torque on each (equal arms r/2)
@@ -201,16 +203,8 @@ struct ContactArrays {
 
   std::size_t size() const { return i.size(); }
   /// Calls f(name, vector) for every array: the list of the memory figure and the checkpoint.
-  template <class F>
-  void for_each_field(F&& f) {
-    for_each_field_of(*this, f);
-  }
-  template <class F>
-  void for_each_field(F&& f) const {
-    for_each_field_of(*this, f);
-  }
-
  private:
+  friend FieldList;
   template <class Self, class F>
   static void for_each_field_of(Self& c, F& f) {
     f("i", c.i);
