@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cermet/mca/boundary_stress.hpp"
 #include "cermet/mca/solver.hpp"
@@ -46,6 +48,50 @@ test_support::HoleErrors hole(int per_radius, bool kirsch, BoundaryStress method
   if (kirsch) hp.S2_Pa = 0;  // uniaxial remote tension: σ_θθ(a) from 3·S1 to −S1
   hp.boundary_stress = method;
   return hp.run();
+}
+
+/// The patch fit of every first-row automaton applied to the closed-form tensors (1.1) at the
+/// automata's centres instead of the lattice's own: the error of the fit's model alone, without
+/// the scatter the stepped boundary puts into the rows it reads (boundary-stress.md §5).
+test_support::HoleErrors fit_on_closed_form(HoleProblem::Relaxed& x) {
+  auto& at = x.model->automata;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const auto p = x.field.stress(x.r[i], x.th[i]);
+    const double c = std::cos(x.th[i]), s = std::sin(x.th[i]);
+    at.sxx[i] = p.rr * c * c + p.tt * s * s - 2 * p.rt * s * c;
+    at.syy[i] = p.rr * s * s + p.tt * c * c + 2 * p.rt * s * c;
+    at.sxy[i] = (p.rr - p.tt) * s * c + p.rt * (c * c - s * s);
+  }
+  std::vector<std::uint8_t> surface(at.size());
+  for (std::size_t k = 0; k < at.size(); ++k)
+    surface[k] = is_surface_automaton(at, x.model->pairs, k);
+  auto sxx = at.sxx, syy = at.syy, sxy = at.sxy;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    std::vector<FitWeight> w;
+    if (x.row[i] != 1 || !patch_fit_weights(at, x.model->pairs, i, surface.data(), w)) continue;
+    const InPlaneStress f = apply_patch_fit(at, w.data(), w.data() + w.size());
+    sxx[i] = f.xx, syy[i] = f.yy, sxy[i] = f.xy;
+  }
+  return HoleProblem::measure(x, sxx, syy, sxy);
+}
+
+/// The traction-free radius of the lattice's own field: Lamé's general axisymmetric solution
+/// σ_rr = A − B/r², σ_θθ = A + B/r² fitted (least squares) to the automata four or more rows
+/// from the hole and two inside b, r0 = √(B/A).
+double lame_radius_of_the_lattice(const HoleProblem::Relaxed& x) {
+  const auto& at = x.model->automata;
+  double n11 = 0, n12 = 0, n22 = 0, b1 = 0, b2 = 0;  // normal equations in (A, B/a²)
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (!((x.row[i] == 0 || x.row[i] >= 4) && x.r[i] < x.b_m - 2 * x.d_m)) continue;
+    const auto p = test_support::to_polar(at.sxx[i], at.syy[i], at.sxy[i], x.th[i]);
+    const double q = x.a_m * x.a_m / (x.r[i] * x.r[i]);
+    for (const auto& [g, v] : {std::pair{-q, p.rr}, std::pair{q, p.tt}}) {
+      n11 += 1, n12 += g, n22 += g * g, b1 += v, b2 += g * v;
+    }
+  }
+  const double det = n11 * n22 - n12 * n12;
+  const double A = (n22 * b1 - n12 * b2) / det, B = (n11 * b2 - n12 * b1) / det;
+  return x.a_m * std::sqrt(B / A);
 }
 
 // The reference itself: the closed-form displacement's strains, through Hooke's law, give the
@@ -91,6 +137,18 @@ TEST(BoundaryStress, Measure) {
             std::printf("D %s %d %d %.4f %.4f %+.4f\n", label, n, e.links[k], e.r_over_a[k],
                         e.theta[k], e.signed_hoop[k]);
       }
+  // The fit's model alone (closed-form tensors as data) and the lattice's traction-free radius.
+  for (int n : {5, 10, 20})
+    for (bool kirsch : {false, true}) {
+      HoleProblem hp;
+      hp.per_radius = n;
+      if (kirsch) hp.S2_Pa = 0;
+      auto x = hp.relax();
+      if (!kirsch)
+        std::printf("lame n/a=%2d lattice traction-free radius (r0 - a_eff)/d = %.3f\n", n,
+                    (lame_radius_of_the_lattice(x) - x.field.a_m) / x.d_m);
+      print(kirsch ? "kirsch/fit-cf" : "lame/fit-cf", n, fit_on_closed_form(x));
+    }
 }
 
 /// The patch fit at i with the automata's current tensors (as the solver applies it).
@@ -217,8 +275,9 @@ TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
 // 2.9 %. The bounds are the measured values plus about one point (the lattice and the fit are
 // deterministic; the margin covers compiler contraction differences, 1e-3 at most, and keeps the
 // test from pinning the last digit). They stay above the 5 % asked of the worst automaton: the
-// rows behind the first are themselves 4–8 % off the smooth-hole field
-// (docs/theory/boundary-stress.md §3, §5).
+// linear model's own extrapolation error (11.2 % Kirsch, 6.1 % Lamé with closed-form data,
+// PatchFitModelErrorOnTheClosedForm) plus the scatter of the rows behind the first, 4–8 % off the
+// smooth-hole field (docs/theory/boundary-stress.md §3, §5.1).
 TEST(BoundaryStress, FirstRowAtTenPerRadius) {
   const auto kf = hole(10, true, BoundaryStress::FaceCorrected);
   const auto kp = hole(10, true, BoundaryStress::PatchFit);
@@ -256,6 +315,45 @@ TEST(BoundaryStress, FirstRowUnderRefinement) {
     previous = fit.hoop_rms;
   }
   EXPECT_LT(previous, 0.04);
+}
+
+// The reference checked against the lattice: the field the lattice carries four or more rows from
+// the hole is Lamé's with a traction-free radius r0 a quarter spacing beyond the area-equivalent
+// a_eff of (1.1) — the stepped boundary's protruding corners carry less than their share
+// (§3), so the lattice's hole acts slightly wider. Measured (r0 − a_eff)/d = 0.25, 0.24, 0.29 at
+// n = 5, 10, 20; the bounds 0.15–0.35 at n = 10 leave room for the fit's scatter (its residual
+// is 3 % of 2P) and fail if the lattice's hole acted as its area (0) or as the centres of its
+// first row (≈ 0.5). The difference is small against the first row's errors: σ_θθ at r ≈ 1.05a
+// of the two Lamé fields differs by 1.4 % of 2P (docs/theory/boundary-stress.md §5).
+TEST(BoundaryStress, LatticeHoleActsAQuarterSpacingWiderThanItsArea) {
+  HoleProblem hp;
+  hp.per_radius = 10;
+  const auto x = hp.relax();
+  const double shift = (lame_radius_of_the_lattice(x) - x.field.a_m) / x.d_m;
+  std::printf("(r0 - a_eff)/d = %.3f\n", shift);
+  EXPECT_GT(shift, 0.15);
+  EXPECT_LT(shift, 0.35);
+}
+
+// The fit's own model error, without the lattice's scatter: the closed-form tensors (1.1) at
+// every automaton's centre as data. The equilibrated linear fit extrapolates a field with the
+// curvature of a²/r² and a⁴/r⁴ over one row: measured 6.1 % (Lamé) and 11.2 % (Kirsch) at n = 10
+// — the Kirsch error of the fit on the lattice's own tensors (11.4 %) is this model error, not
+// the data's. The bounds are the measured values plus about one point (deterministic; the margin
+// keeps the test off the last digit); it fails if a richer model replaces (4.1) without this
+// number being updated in boundary-stress.md §5.
+TEST(BoundaryStress, PatchFitModelErrorOnTheClosedForm) {
+  for (bool kirsch : {false, true}) {
+    HoleProblem hp;
+    hp.per_radius = 10;
+    hp.relax_transits = 0;  // the tensors are replaced by the closed form: no need to relax
+    if (kirsch) hp.S2_Pa = 0;
+    auto x = hp.relax();
+    const auto e = fit_on_closed_form(x);
+    print(kirsch ? "kirsch/fit-cf" : "lame/fit-cf", 10, e);
+    EXPECT_GT(e.hoop_max, kirsch ? 0.10 : 0.05);
+    EXPECT_LT(e.hoop_max, kirsch ? 0.125 : 0.07);
+  }
 }
 
 // The energy ledger with the patch fit: the dynamics are those of the face-corrected tensors (the
