@@ -75,6 +75,10 @@ struct HoleProblem {
   double relax_transits = 4;  ///< relaxation time in units of b / c_shear (converged: 4 and 36
                               ///< agree to 3e-4 of the scale at 10 and 20 per radius)
   BoundaryStress boundary_stress = BoundaryStress::FaceCorrected;
+  /// The hole's centre off the plate's centre, in spacings: another staircase of the same hole
+  /// (the first row depends on where the circle cuts the lattice; centred, the staircase has the
+  /// lattice's six-fold symmetry).
+  double centre_offset_x_d = 0, centre_offset_y_d = 0;
 
   /// The relaxed plate, ready to measure.
   struct Relaxed {
@@ -99,7 +103,8 @@ inline HoleProblem::Relaxed HoleProblem::relax() const {
   scene::Specimen s;
   s.width_m = s.height_m = 2 * outer + 2 * d;
   s.plane = plane;
-  const double cx = 0.5 * s.width_m, cy = 0.5 * s.height_m;
+  const double cx = 0.5 * s.width_m + centre_offset_x_d * d,
+               cy = 0.5 * s.height_m + centre_offset_y_d * d;
   mixture::PhaseMap map = homogeneous_map(s, d / 8, mixture::Phase::Binder, 0.0);
   for (int iy = 0; iy < map.ny; ++iy)
     for (int ix = 0; ix < map.nx; ++ix) {

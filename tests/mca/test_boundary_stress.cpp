@@ -35,7 +35,7 @@ mixture::PhaseMap layered_map(const scene::Specimen& s, double pixel_m, double c
 
 void print(const char* name, int per_radius, const test_support::HoleErrors& e) {
   std::printf(
-      "%-14s n/a=%2d first_row=%4d hoop max %.4f rms %.4f | radial max %.4f rms %.4f | rows 1-3 "
+      "%-24s n/a=%2d first_row=%4d hoop max %.4f rms %.4f | radial max %.4f rms %.4f | rows 1-3 "
       "%.4f %.4f %.4f | interior max %.4f (n=%d) a_eff/a=%.4f\n",
       name, per_radius, e.first_row, e.hoop_max, e.hoop_rms, e.radial_max, e.radial_rms,
       e.row_hoop_max[0], e.row_hoop_max[1], e.row_hoop_max[2], e.interior_max, e.interior,
@@ -121,22 +121,31 @@ TEST(BoundaryStress, KirschDisplacementMatchesItsStresses) {
   }
 }
 
-// The table of docs/theory/boundary-stress.md §2 and §5 (CERMET_BOUNDARY_MEASURE=1; ~1 min).
+// The table of docs/theory/boundary-stress.md §2 and §5 (CERMET_BOUNDARY_MEASURE=1; ~1 min), and
+// the same holes with their centres off the lattice site (other staircases, §5.1).
 TEST(BoundaryStress, Measure) {
   if (!std::getenv("CERMET_BOUNDARY_MEASURE")) GTEST_SKIP() << "set CERMET_BOUNDARY_MEASURE";
-  for (int n : {5, 10, 20})
-    for (bool kirsch : {false, true})
-      for (auto m : {BoundaryStress::FaceCorrected, BoundaryStress::PatchFit}) {
-        char label[32];
-        std::snprintf(label, sizeof label, "%s/%s", kirsch ? "kirsch" : "lame",
-                      m == BoundaryStress::PatchFit ? "fit" : "face");
-        const auto e = hole(n, kirsch, m);
-        print(label, n, e);
-        if (std::getenv("CERMET_BOUNDARY_DUMP"))
-          for (std::size_t k = 0; k < e.links.size(); ++k)
-            std::printf("D %s %d %d %.4f %.4f %+.4f\n", label, n, e.links[k], e.r_over_a[k],
-                        e.theta[k], e.signed_hoop[k]);
-      }
+  const double offsets[][2] = {{0, 0}, {0.25, 0.1}, {0.5, 0.3}, {0.37, 0.77}};
+  for (const auto& off : offsets)
+    for (int n : {5, 10, 20})
+      for (bool kirsch : {false, true})
+        for (auto m : {BoundaryStress::FaceCorrected, BoundaryStress::PatchFit}) {
+          char label[48];
+          std::snprintf(label, sizeof label, "%s/%s@%.2f,%.2f", kirsch ? "kirsch" : "lame",
+                        m == BoundaryStress::PatchFit ? "fit" : "face", off[0], off[1]);
+          HoleProblem hp;
+          hp.per_radius = n;
+          if (kirsch) hp.S2_Pa = 0;
+          hp.boundary_stress = m;
+          hp.centre_offset_x_d = off[0];
+          hp.centre_offset_y_d = off[1];
+          const auto e = hp.run();
+          print(label, n, e);
+          if (std::getenv("CERMET_BOUNDARY_DUMP"))
+            for (std::size_t k = 0; k < e.links.size(); ++k)
+              std::printf("D %s %d %d %.4f %.4f %+.4f\n", label, n, e.links[k], e.r_over_a[k],
+                          e.theta[k], e.signed_hoop[k]);
+        }
   // The fit's model alone (closed-form tensors as data) and the lattice's traction-free radius.
   for (int n : {5, 10, 20})
     for (bool kirsch : {false, true}) {
@@ -277,7 +286,9 @@ TEST(BoundaryStress, PatchFitStaysInsideOneMaterial) {
 // test from pinning the last digit). They stay above the 5 % asked of the worst automaton: the
 // linear model's own extrapolation error (11.2 % Kirsch, 6.1 % Lamé with closed-form data,
 // PatchFitModelErrorOnTheClosedForm) plus the scatter of the rows behind the first, 4–8 % off the
-// smooth-hole field (docs/theory/boundary-stress.md §3, §5.1).
+// smooth-hole field (docs/theory/boundary-stress.md §3, §5.1). The hole is centred on a lattice
+// site, the most favourable staircase measured: off-centre holes read 19–20 % (Lamé) and 15–17 %
+// (Kirsch) with the fit at n = 10 (the @x,y lines of Measure).
 TEST(BoundaryStress, FirstRowAtTenPerRadius) {
   const auto kf = hole(10, true, BoundaryStress::FaceCorrected);
   const auto kp = hole(10, true, BoundaryStress::PatchFit);
