@@ -16,8 +16,8 @@ struct ZoneOverlap {
   double threshold = 0;    ///< ε̄_p above which a grid point is plastic
   std::size_t points = 0;  ///< compared grid points (mask = 1, both values finite)
   std::size_t in_a = 0, in_b = 0, in_both = 0, in_either = 0;
-  double area_fraction_a() const { return points > 0 ? double(in_a) / points : 0.0; }
-  double area_fraction_b() const { return points > 0 ? double(in_b) / points : 0.0; }
+  double area_fraction_a() const { return points > 0 ? double(in_a) / double(points) : 0.0; }
+  double area_fraction_b() const { return points > 0 ? double(in_b) / double(points) : 0.0; }
   /// |A ∩ B| / |A ∪ B|; NaN when neither field is plastic anywhere (nothing to compare).
   double intersection_over_union() const;
 };

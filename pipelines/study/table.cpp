@@ -304,8 +304,10 @@ json strength_ratio_checks(const std::string& key, const Parts& parts) {
   json out = json::array();
   const auto rows = parts.at(kSweep).distinct_numbers(key);
   if (rows.size() < 2) return out;
-  const auto& [lo_ratio, lo] = rows.front();
-  const auto& [hi_ratio, hi] = rows.back();
+  // Named, not structured bindings: the lambda below captures them (clang refuses bindings).
+  const double lo_ratio = rows.front().first, hi_ratio = rows.back().first;
+  const auto& lo = rows.front().second;
+  const auto& hi = rows.back().second;
   char range[64];
   std::snprintf(range, sizeof range, "(%g)/(%g)", hi_ratio, lo_ratio);
   const auto ratio_check = [&](const char* id, const std::string& name, const char* paper) {

@@ -18,8 +18,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 /// A small homogeneous beam of one material: 48 × 8 μm, span 44 μm (L/h = 5.5), d = 0.5 μm,
 /// cylinders of 5 μm, the scene's quasi-static start; `bending` adds [bending] keys.
 std::string beam_scene(const std::string& bending, bool plastic = false, bool fracture = false,

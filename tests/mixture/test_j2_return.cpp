@@ -85,7 +85,7 @@ TEST(J2Return, UniaxialPlaneStressPathReproducesTheResponseFunction) {
   // follow Φ: E·ε to yield, then σ_y + E_t(ε − ε_y). Total strain 2 %, 400 steps.
   const auto p = params();
   PlaneStress3 s{};
-  double eps_p = 0, exx = 0, eyy = 0;
+  double eps_p = 0, exx = 0;
   const double dexx = 0.02 / 400;
   for (int step = 0; step < 400; ++step) {
     double deyy = -nu * dexx;
@@ -114,7 +114,6 @@ TEST(J2Return, UniaxialPlaneStressPathReproducesTheResponseFunction) {
     s = out;
     eps_p += r.plastic_strain_increment;
     exx += dexx;
-    eyy += deyy;
   }
   const double eps_y = sy / E;
   const double expected = sy + Et * (exx - eps_y);

@@ -381,7 +381,11 @@ Parameters Parameters::load(const ParameterSchema& schema, const std::filesystem
 }
 
 void Parameters::validate_all() const {
-  for (const auto& [key, v] : values_) {
+  for (const auto& entry : values_) {
+    // Named references, not structured bindings: C++17 lambdas may not capture bindings (clang
+    // refuses them).
+    const std::string& key = entry.first;
+    const auto& v = entry.second;
     const ParameterSpec& s = *schema_.find(key);
     const auto bad = [&](const std::string& what) {
       throw InputError(input_message(v.origin, key, what, range_text(s)));
@@ -557,7 +561,9 @@ std::string Parameters::to_ini() const {
 
 std::string Parameters::canonical(const std::vector<std::string>& section_prefixes) const {
   std::ostringstream os;
-  for (const auto& [key, s] : schema_.specs()) {
+  for (const auto& entry : schema_.specs()) {
+    const std::string& key = entry.first;
+    const auto& s = entry.second;
     const bool wanted =
         section_prefixes.empty() ||
         std::any_of(section_prefixes.begin(), section_prefixes.end(),

@@ -6,6 +6,14 @@
 
 #include "cermet/mixture/stress_measures.hpp"
 
+// "No loop-carried dependence" for the vectoriser: GCC's ivdep, clang's assume_safety (the
+// __restrict views already say so; the pragma keeps GCC from versioning the loops).
+#if defined(__clang__)
+#define CERMET_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define CERMET_IVDEP _Pragma("GCC ivdep")
+#endif
+
 namespace cermet::mca::stages {
 
 namespace {
@@ -89,7 +97,7 @@ void pair_kinematics(const KinematicsView& v, const PairRun* first, const PairRu
     double* __restrict ny_out = v.ny + k0;
     double* __restrict dei_out = v.deps_i + k0;
     double* __restrict dej_out = v.deps_j + k0;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       const PairMotion pm = pair_motion<Rotation>(m, t);
       nx_out[t] = pm.nx;
@@ -122,7 +130,7 @@ void pair_update(const PairUpdateView& v, const PairRun* first, const PairRun* l
     double* __restrict sigma = v.sigma + k0;
     double* __restrict tau = v.tau + k0;
     double* __restrict dl_out = v.unlinked_dl + k0;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       const PairMotion pm = pair_motion<Rotation>(m, t);
       const double qi = m.qi[t], qj = m.qj[t];
@@ -188,7 +196,7 @@ void averaged_stress(const FaceStressView& v, const FaceRun* first, const FaceRu
     double* __restrict syy = v.syy + r.first_automaton;
     double* __restrict sxy = v.sxy + r.first_automaton;
     const std::uint32_t len = r.length;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       double mxx = 0, mxy = 0, myx = 0, myy = 0, axx = 0, axy = 0, ayy = 0;
 #pragma GCC unroll 6
@@ -243,7 +251,7 @@ void mean_increment(const MeanIncrementView& v, const FaceRun* first, const Face
     const double* __restrict factor = v.mean_factor + r.first_automaton;
     double* __restrict out = v.mean_increment + r.first_automaton;
     const std::uint32_t len = r.length;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       double acc = 0;
 #pragma GCC unroll 6
@@ -269,7 +277,7 @@ void gather_forces(const GatherView& v, const FaceRun* first, const FaceRun* las
     double* __restrict afy = v.force_y + r.first_automaton;
     double* __restrict atq = v.torque + r.first_automaton;
     const std::uint32_t len = r.length;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       double fx = 0, fy = 0, tq = 0;
 #pragma GCC unroll 6
@@ -326,7 +334,7 @@ void linked_bond_forces(const BondForceView& v, const PairRun* first, const Pair
     double* __restrict tq_j = v.torque_j + k0;
     std::uint8_t* __restrict finish = v.needs_finish + k0;
     const std::uint8_t* __restrict deferred = v.deferred_fracture + k0;
-#pragma GCC ivdep
+    CERMET_IVDEP
     for (std::uint32_t t = 0; t < len; ++t) {
       const bool linked = state[t] == kLinked;
       const double qi = q_i[t], qj = q_j[t];
