@@ -109,3 +109,13 @@ if(CERMET_MPIEXEC)
                          LABELS "fe;mpi")
   endforeach()
 endif()
+
+# The continuum with the MCA's own stepped hole (boundary-stress.md §5.2): deal.II on the hexagons
+# of the boundary-stress harness's plate (tests/mca/hole_problem.hpp), against the MCA's first row.
+# One deal.II translation unit; it links the MCA for the harness.
+cermet_add_gtest(test_fe_stepped_hole
+  SOURCES test_fe_stepped_hole.cc
+  LIBS cermet_fe cermet_mca
+  LABELS fe)
+target_include_directories(test_fe_stepped_hole SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_include_directories(test_fe_stepped_hole PRIVATE ${PROJECT_SOURCE_DIR}/tests/mca)
