@@ -73,7 +73,9 @@ class ExactDisplacement : public dealii::Function<2> {
 /// The free automata (r < b) of a relaxed harness plate as a mesh: three rhombi per hexagon,
 /// material id = the automaton's index in the model; faces shared with a missing automaton get
 /// kHoleBoundary, those shared with a prescribed one kOuterBoundary.
-void hexagon_mesh(const HoleProblem::Relaxed& x, dealii::Triangulation<2>& tria) {
+void hexagon_mesh(const HoleProblem::Relaxed& x, dealii::Triangulation<2>& tria,
+                  double free_radius_m = 0) {
+  if (free_radius_m == 0) free_radius_m = x.b_m;
   const double d = x.d_m, rv = d / std::sqrt(3.0);  // hexagon circumradius
   std::vector<dealii::Point<2>> vertices;
   std::vector<dealii::CellData<2>> cells;
@@ -86,7 +88,7 @@ void hexagon_mesh(const HoleProblem::Relaxed& x, dealii::Triangulation<2>& tria)
     return it->second;
   };
   for (std::size_t i = 0; i < x.r.size(); ++i) {
-    if (x.r[i] >= x.b_m) continue;  // prescribed: outside the FE domain
+    if (x.r[i] >= free_radius_m) continue;  // prescribed: outside the FE domain
     const double cx = x.r[i] * std::cos(x.th[i]), cy = x.r[i] * std::sin(x.th[i]);
     const unsigned c = vertex(cx, cy);
     unsigned v[6];  // corners at 30° + 60°·k (faces normal to the lattice directions 0°, ±60°)
@@ -290,6 +292,9 @@ struct Staircase {
     const char* name;
     RowErrors fe_vs_smooth, fe_hex_vs_smooth, face_vs_fe, fit_vs_fe, face_vs_smooth, fit_vs_smooth,
         fe_refined_vs_fe;
+    /// The FE with the exact displacement prescribed further out (Measure only): the outer
+    /// boundary's effect on the stepped solution, which (1.2) no longer solves exactly.
+    RowErrors fe_outer_vs_fe;
     /// First row by linked faces (3, 4, 5): mean signed (σ_θθ − smooth)/scale of the FE and of
     /// the face-corrected MCA, and the count.
     double fe_mean[3] = {0, 0, 0}, face_mean[3] = {0, 0, 0};
@@ -329,7 +334,8 @@ Steps steps_from_env(const char* name, Steps fallback) {
   return out;
 }
 
-Staircase run_staircase(double off_x_d, double off_y_d, const Steps& coarse, const Steps& fine) {
+Staircase run_staircase(double off_x_d, double off_y_d, const Steps& coarse, const Steps& fine,
+                        double outer_extra_d = 0) {
   const auto t0 = std::chrono::steady_clock::now();
   Staircase out;
   out.off_x_d = off_x_d, out.off_y_d = off_y_d;
@@ -364,6 +370,13 @@ Staircase run_staircase(double off_x_d, double off_y_d, const Steps& coarse, con
     fe[level] = solve(tria, fields, hp.E_Pa, hp.nu, centres);
   }
   out.dofs_coarse = fe[0].dofs, out.dofs_fine = fe[1].dofs;
+  FeStresses fe_outer;
+  if (outer_extra_d > 0) {
+    dealii::Triangulation<2> tria;
+    hexagon_mesh(x, tria, x.b_m + outer_extra_d * x.d_m);
+    refine_towards_the_hole(tria, x.d_m, coarse);
+    fe_outer = solve(tria, fields, hp.E_Pa, hp.nu, centres);
+  }
 
   for (std::size_t l = 0; l < fields.size(); ++l) {
     const KirschField& f = fields[l];
@@ -390,6 +403,9 @@ Staircase run_staircase(double off_x_d, double off_y_d, const Steps& coarse, con
     L.face_vs_smooth = hoop_errors(x, scale, mca(face[l]), smooth);
     L.fit_vs_smooth = hoop_errors(x, scale, mca(fit[l]), smooth);
     L.fe_refined_vs_fe = hoop_errors(x, scale, fe_f, fe_c);
+    if (outer_extra_d > 0)
+      L.fe_outer_vs_fe = hoop_errors(
+          x, scale, [&](std::size_t i) { return hoop(fe_outer.centre[l][i], i); }, fe_c);
     for (std::size_t i = 0; i < x.r.size(); ++i) {
       const int links = cermet::mca::test_support::linked_count(*x.model, i);
       if (x.row[i] != 1 || links < 3 || links > 5) continue;
@@ -423,8 +439,8 @@ Staircase run_staircase(double off_x_d, double off_y_d, const Steps& coarse, con
         std::vector<cermet::mca::FitWeight> w;
         if (x.row[i] != 1 || !cermet::mca::patch_fit_weights(a, pairs, i, surface.data(), w))
           continue;
-        const auto f = cermet::mca::apply_patch_fit(a, w.data(), w.data() + w.size());
-        fitted[i] = to_polar(f.xx, f.yy, f.xy, x.th[i]).tt;
+        const auto fs = cermet::mca::apply_patch_fit(a, w.data(), w.data() + w.size());
+        fitted[i] = to_polar(fs.xx, fs.yy, fs.xy, x.th[i]).tt;
       }
       L.fit_on_fe_vs_smooth = hoop_errors(
           x, scale, [&](std::size_t i) { return fitted[i]; }, smooth);
@@ -455,6 +471,7 @@ void print(const Staircase& s) {
     line(L.name, "fit vs FE-stepped", L.fit_vs_fe);
     line(L.name, "FE refined vs FE", L.fe_refined_vs_fe);
     line(L.name, "fit on FE vs smooth", L.fit_on_fe_vs_smooth);
+    line(L.name, "FE outer+ vs FE", L.fe_outer_vs_fe);
     for (int k = 0; k < 3; ++k)
       std::printf(
           "  %-7s first row, %d linked faces (%3d): mean (FE - smooth) %+6.2f%%, "
@@ -557,12 +574,17 @@ TEST(FeSteppedHole, FirstRowAgainstTheContinuumOfTheSameStaircase) {
 }
 
 // The table of §5.2 (CERMET_BOUNDARY_MEASURE=1; CERMET_FEHOLE_ALL=1 for the four staircases of
-// §5.1; CERMET_FEHOLE_COARSE / _FINE="r1,r2,…" for other refinements).
+// §5.1; CERMET_FEHOLE_COARSE / _FINE="r1,r2,…" for other refinements; CERMET_FEHOLE_OUTER_D=k
+// for an FE with the exact displacement prescribed k spacings beyond b, the harness's lattice
+// reaching b + 2.5·d).
 TEST(FeSteppedHole, Measure) {
   if (!std::getenv("CERMET_BOUNDARY_MEASURE")) GTEST_SKIP() << "set CERMET_BOUNDARY_MEASURE";
   const Steps coarse = steps_from_env("CERMET_FEHOLE_COARSE", kCoarse);
   const Steps fine = steps_from_env("CERMET_FEHOLE_FINE", kFine);
   const double offsets[][2] = {{0, 0}, {0.25, 0.1}, {0.5, 0.3}, {0.37, 0.77}};
   const int count = std::getenv("CERMET_FEHOLE_ALL") ? 4 : 2;
-  for (int k = 0; k < count; ++k) print(run_staircase(offsets[k][0], offsets[k][1], coarse, fine));
+  const char* outer = std::getenv("CERMET_FEHOLE_OUTER_D");  // extra spacings beyond b
+  for (int k = 0; k < count; ++k)
+    print(run_staircase(offsets[k][0], offsets[k][1], coarse, fine,
+                        outer ? std::strtod(outer, nullptr) : 0.0));
 }
