@@ -538,8 +538,8 @@ TEST(FeSteppedHole, FirstRowAgainstTheContinuumOfTheSameStaircase) {
       SCOPED_TRACE(std::string(L.name) + " @" + std::to_string(off.first) + "," +
                    std::to_string(off.second));
       // Converged: one more refinement step in the first row (h = 0.14·d → 0.072·d) moves the
-      // sampled hoop stresses by at most 0.26 % of the peak (measured; a mesh of 0.77 M DoFs,
-      // h = d/28 in the first row, gives the worst values of the coarse one within 0.2 points):
+      // sampled hoop stresses by at most 0.27 % of the peak (measured; a mesh of 0.77 M DoFs,
+      // h = d/28 in the first row, gives the worst values of the coarse one within 0.25 points):
       // 0.5 % is the FE's accuracy claimed against differences of tens of per cent.
       EXPECT_LT(L.fe_refined_vs_fe.max[0], 0.005);
       EXPECT_LT(L.fe_refined_vs_fe.max[1], 0.005);
