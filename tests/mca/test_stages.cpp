@@ -248,9 +248,7 @@ struct TwoAutomata {
     p.type = {2};
   }
   FlaggedPairContext context(bool contact) {
-    const MotionView m{p.q_i.data(),         p.q_j.data(),     a.ref_x.data(),   a.ref_y.data(),
-                       a.ux.data(),          a.uy.data(),      a.dx_step.data(), a.dy_step.data(),
-                       a.dtheta_step.data(), a.shear_Pa.data()};
+    const MotionView m = motion_view_of(a, p);
     return {p, a, materials, m, 1e-9, 0.0, contact, HexGeometry{d}.contact_length_m()};
   }
 };

@@ -89,13 +89,6 @@ struct LatticeRuns {
 
 namespace {
 
-/// The step's relative motion of the pairs (stages::pair_kinematics, pair_update, step_slip).
-stages::MotionView motion_view(AutomatonArrays& a, PairArrays& p) {
-  return {p.q_i.data(),         p.q_j.data(),     a.ref_x.data(),   a.ref_y.data(),
-          a.ux.data(),          a.uy.data(),      a.dx_step.data(), a.dy_step.data(),
-          a.dtheta_step.data(), a.shear_Pa.data()};
-}
-
 /// The linked bonds' view of the state (stages::linked_bond_forces).
 stages::BondForceView bond_force_view(const AutomatonArrays& a, PairArrays& p, LatticeRuns& runs,
                                       const std::uint8_t* deferred_fracture, double S) {
@@ -412,12 +405,13 @@ void Solver::step() { (this->*kernel_)(); }
 template <class Flags>
 void Solver::step_impl() {
   const double lf_mid = load_factor_at(time_s_ + 0.5 * dt_);
+  const stages::StepClock clock = step_clock();  // both half kicks of the step
   {
     StageTimer timer(stage_time_s_[int(StepStage::Drift)]);
     cylinder_travel_since_rebuild_ += stages::move_cylinders(model_.cylinders, lf_mid, dt_);
   }
   // drift → kinematics → mean stress → pair update → automata → bond forces, fused.
-  fused_sweep<Flags>(lf_mid);
+  fused_sweep<Flags>(lf_mid, clock);
   // mca.boundary_stress = patch_fit: the surface automata's tensors, then the fracture test of
   // the bonds that touch them (docs/theory/boundary-stress.md §4).
   if (!surface_automata_.empty()) {
@@ -453,7 +447,7 @@ void Solver::step_impl() {
   const double lf_new = load_factor();
   {
     StageTimer timer(stage_time_s_[int(StepStage::GatherKick)]);
-    gather_and_kick<Flags::rotation>(lf_new);
+    gather_and_kick<Flags::rotation>(lf_new, clock);
   }
   {
     StageTimer timer(stage_time_s_[int(StepStage::Grips)]);
@@ -484,7 +478,7 @@ stages::FlaggedPairContext Solver::flagged_pair_context() {
   return {p,
           a,
           model_.materials,
-          motion_view(a, p),
+          stages::motion_view_of(a, p),
           time_s_ + dt_,
           friction_coefficient(),
           settings_.effects.contact,
@@ -492,11 +486,10 @@ stages::FlaggedPairContext Solver::flagged_pair_context() {
 }
 
 template <class Flags>
-void Solver::fused_sweep(double lf_mid) {
+void Solver::fused_sweep(double lf_mid, const stages::StepClock& clock) {
   AutomatonArrays& a = model_.automata;
   PairArrays& p = model_.pairs;
   const LatticeRuns& runs = *runs_;
-  const stages::StepClock clock = step_clock();
   const stages::DriftView drift_view = stages::drift_view_of(a);
   const bool damping = settings_.effects.damping;
   // Neighbour lists are rebuilt when something moved more than half the skin since the last
@@ -512,7 +505,7 @@ void Solver::fused_sweep(double lf_mid) {
       chunk_move2_[chunk] = stages::largest_move2(a.ux.data(), a.uy.data(), ux_at_rebuild_.data(),
                                                   uy_at_rebuild_.data(), b, e);
   };
-  const stages::MotionView motion = motion_view(a, p);
+  const stages::MotionView motion = stages::motion_view_of(a, p);
   const stages::KinematicsView kinematics_view{motion,      p.state.data(),  p.nx.data(),
                                                p.ny.data(), p.deps_i.data(), p.deps_j.data()};
   const auto stage_kinematics = [&](std::size_t chunk) {
@@ -639,14 +632,13 @@ bool Solver::neighbour_lists_stale() const {
 }
 
 template <bool Rotation>
-void Solver::gather_and_kick(double lf_new) {
+void Solver::gather_and_kick(double lf_new, const stages::StepClock& clock) {
   // Each automaton sums its pairs' forces in slot order, then the cylinders' and the cell-list
   // contacts', then the second half kick.
   AutomatonArrays& a = model_.automata;
   const PairArrays& p = model_.pairs;
   const ContactArrays& ct = model_.contacts;
   const LatticeRuns& runs = *runs_;
-  const stages::StepClock clock = step_clock();
   const stages::KickView kick = stages::kick_view_of(a);
   const bool damping = settings_.effects.damping;
   const stages::GatherView gather_view{p.fx.data(),       p.fy.data(),      p.torque_i.data(),

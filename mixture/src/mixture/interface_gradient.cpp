@@ -337,7 +337,6 @@ nlohmann::json to_json(const InterfaceGradientResult& r) {
 
 void write_gradient_paths_csv(const std::filesystem::path& file, const InterfaceGradientResult& r) {
   std::ofstream out(file);
-  io::check_written(out, file);
   out << std::setprecision(8);
   out << "# interface-gradient paths (docs/theory/interface-gradient.md): h = "
       << r.settings.length_scale_m * 1e6 << " um, s from " << -r.settings.inside_m * 1e6 << " to "
@@ -349,7 +348,7 @@ void write_gradient_paths_csv(const std::filesystem::path& file, const Interface
         << ',' << p.length_m * 1e6 << ',' << p.max_Pa_per_m * 1e-12 << ','
         << p.mean_Pa_per_m * 1e-12 << ',' << (p.full_length ? 1 : 0) << ','
         << (p.ends_in_zone ? 1 : 0) << ',' << (p.reaches_binder ? 1 : 0) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  io::check_written(out, file);  // after the last line: a full disk fails here, not at the open
 }
 
 }  // namespace cermet::mixture

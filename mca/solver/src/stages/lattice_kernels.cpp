@@ -86,6 +86,12 @@ inline PairMotion pair_motion(const RunMotion& m, std::uint32_t t) {
 
 }  // namespace
 
+MotionView motion_view_of(AutomatonArrays& a, PairArrays& p) {
+  return {p.q_i.data(),         p.q_j.data(),     a.ref_x.data(),   a.ref_y.data(),
+          a.ux.data(),          a.uy.data(),      a.dx_step.data(), a.dy_step.data(),
+          a.dtheta_step.data(), a.shear_Pa.data()};
+}
+
 template <bool Rotation>
 void pair_kinematics(const KinematicsView& v, const PairRun* first, const PairRun* last) {
   for (const PairRun* run = first; run != last; ++run) {

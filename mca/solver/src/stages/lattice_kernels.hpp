@@ -17,6 +17,9 @@ struct MotionView {
   const double *ref_x, *ref_y, *ux, *uy, *dx_step, *dy_step, *dtheta_step, *shear_Pa;
 };
 
+/// The motion view of the state's automata and pairs.
+MotionView motion_view_of(AutomatonArrays& automata, PairArrays& pairs);
+
 struct KinematicsView {
   MotionView motion;
   const std::uint8_t* state;

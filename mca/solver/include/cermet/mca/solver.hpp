@@ -132,14 +132,14 @@ class Solver {
   void step_impl();
   // The stages of step_impl (solver.cpp), in step order.
   template <class Flags>
-  void fused_sweep(double load_factor_mid);
+  void fused_sweep(double load_factor_mid, const stages::StepClock& clock);
   template <bool Rotation, bool PlaneStrain>
   void test_deferred_bonds();
   template <bool UltimateStrain>
   void record_breaks();
   bool neighbour_lists_stale() const;
   template <bool Rotation>
-  void gather_and_kick(double load_factor_new);
+  void gather_and_kick(double load_factor_new, const stages::StepClock& clock);
   double friction_coefficient() const;  ///< μ, 0 with effects.friction off
   stages::StepClock step_clock() const;
   stages::FlaggedPairContext flagged_pair_context();
