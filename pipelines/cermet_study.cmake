@@ -4,6 +4,7 @@ add_library(cermet_study STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/study/plan.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/statistics.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/claims.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/study/compare_parts.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/execute.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/study/convergence.cpp

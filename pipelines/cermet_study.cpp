@@ -34,6 +34,7 @@
 #include "cermet/mixture/material_law.hpp"
 #include "cli/cli.hpp"
 #include "study/claims.hpp"
+#include "study/compare_parts.hpp"
 #include "study/convergence.hpp"
 #include "study/execute.hpp"
 #include "study/mpi_session.hpp"
@@ -624,13 +625,15 @@ int rate(const cli::CommonOptions& opts, const io::Parameters& base, const po::v
   return code;
 }
 
-/// --part NAME=DIR: a part's sweep folder, read from its sweep.csv.
-study::Parts parts_of(const po::variables_map& vm) {
+/// --part NAME=DIR: a part's sweep folder, read from its sweep.csv. With `claim_names` NAME must
+/// be one of the paper study's parts; otherwise any name.
+study::Parts parts_of(const po::variables_map& vm, bool claim_names = true) {
   study::Parts parts;
   std::string names;
   for (const auto& n : study::claim_part_names()) names += (names.empty() ? "" : ", ") + n;
   const std::string accepted =
-      "NAME=DIR, NAME one of " + names + ", DIR a sweep folder with sweep.csv";
+      claim_names ? "NAME=DIR, NAME one of " + names + ", DIR a sweep folder with sweep.csv"
+                  : "NAME=DIR, DIR a sweep folder with sweep.csv";
   const auto bad = [&](const std::string& v, const std::string& what) {
     return io::InputError(
         io::input_message("command line", "--part", "'" + v + "': " + what, accepted));
@@ -643,8 +646,9 @@ study::Parts parts_of(const po::variables_map& vm) {
     const std::string name = v.substr(0, eq);
     const fs::path dir = v.substr(eq + 1);
     const auto& known = study::claim_part_names();
-    if (std::find(known.begin(), known.end(), name) == known.end())
+    if (claim_names && std::find(known.begin(), known.end(), name) == known.end())
       throw bad(v, "unknown part name");
+    if (name.empty()) throw bad(v, "empty part name");
     if (parts.count(name)) throw bad(v, "part given twice");
     if (!fs::is_directory(dir)) throw bad(v, "no such folder");
     if (!fs::is_regular_file(dir / "sweep.csv")) throw bad(v, "no sweep.csv in the folder");
@@ -687,6 +691,43 @@ int claims(const cli::CommonOptions& opts, const po::variables_map& vm, const Co
   return io::kExitOk;  // claims not reproduced are results, not errors
 }
 
+/// compare: two sweeps of the same points, the second against the first (study/compare_parts.hpp).
+int compare(const cli::CommonOptions& opts, const po::variables_map& vm, const Context& ctx) {
+  const auto start = std::chrono::steady_clock::now();
+  reject_options(vm, "compare",
+                 {"vary", "seeds", "seed-list", "reuse-from", "sizes", "safety",
+                  "reference-summary", "speeds", "scene", "set"});
+  const auto given = strings(vm, "part");
+  if (given.size() != 2)
+    throw io::InputError(io::input_message("command line", "--part",
+                                           std::to_string(given.size()) + " given",
+                                           "exactly two: the reference, then the changed sweep"));
+  const study::Parts parts = parts_of(vm, false);
+  const auto name = [](const std::string& v) { return v.substr(0, v.find('=')); };
+  const std::string key = vm["key"].as<std::string>();
+  for (const auto& [part, table] : parts)
+    if (!table.has(key))
+      throw io::InputError(io::input_message(table.origin(), "--key", "no column '" + key + "'",
+                                             "a varied key of both"));
+  ctx.mpi->finalize();
+  if (ctx.mpi->rank() != 0) return io::kExitOk;
+  const json doc = study::compare_parts(parts, name(given[0]), name(given[1]), key,
+                                        study::default_comparison_metrics());
+  io::StagedOutput out(opts.out);
+  io::write_text_atomically(out.file("comparison.json"), doc.dump(2) + "\n");
+  io::write_text_atomically(out.file("comparison.md"), study::comparison_markdown(doc));
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json summary = io::summary_header(kProgram, wall, 1);
+  summary["command"] = "compare";
+  summary["comparison"] = doc;
+  summary["files"] = {"comparison.md", "comparison.json"};
+  out.commit(summary);
+  if (!ctx.quiet)
+    std::fprintf(stderr, "%s: wrote %s\n", kProgram, (opts.out / "comparison.md").c_str());
+  return io::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -720,7 +761,10 @@ int main(int argc, char** argv) {
       "checked one by one on the paper study's parts (--part NAME=DIR, each a sweep folder), each "
       "quantity with its 95 % interval against a range fixed for the paper's words, verdict "
       "reproduced / not reproduced / not resolved; claims.md, claims.json, summary.json (no scene; "
-      "exit 0 whatever the verdicts).";
+      "exit 0 whatever the verdicts). 'compare': two sweeps of the same points (--part A=DIR "
+      "--part B=DIR, the reference first; points paired by --key), each metric's means with 95 % "
+      "intervals and the ratio B/A with its log-delta 95 % interval, a change resolved only when "
+      "that interval excludes 1; comparison.md, comparison.json, summary.json (no scene).";
   program.sample_runs =
       "  cermet-study sweep --scene data/scenes/study_interface_strength.ini \\\n"
       "      --vary interface.strength_ratio=0.5,0.7,1.0,1.3,1.6,2.0,2.5 --seeds 3 --out out/fig6\n"
@@ -739,13 +783,14 @@ int main(int argc, char** argv) {
       "      --part fig8=out/paper-study/screening/fig8 --out out/claims\n";
   program.declare = mca::declare_scene_parameters;
   program.positional = "command";
-  // 'claims' reads the parts' tables, not a scene.
+  // 'claims' and 'compare' read the parts' tables, not a scene.
   program.needs_scene = true;
   for (int i = 1; i < argc; ++i)
-    if (std::strcmp(argv[i], "claims") == 0) program.needs_scene = false, program.echo = false;
+    if (std::strcmp(argv[i], "claims") == 0 || std::strcmp(argv[i], "compare") == 0)
+      program.needs_scene = false, program.echo = false;
   program.extra_options = [](po::options_description& d) {
     d.add_options()("command", po::value<std::string>(),
-                    "sweep | convergence | rate | claims (positional)")(
+                    "sweep | convergence | rate | claims | compare (positional)")(
         "vary", po::value<std::vector<std::string>>()->composing(),
         "a varied scene key: --vary section.key=v1,v2,... (repeatable; the product is run)")(
         "seeds", po::value<int>(),
@@ -774,7 +819,9 @@ int main(int argc, char** argv) {
         "part", po::value<std::vector<std::string>>()->composing(),
         "claims: a part of the paper study, NAME=DIR (DIR a sweep folder with sweep.csv; "
         "repeatable; NAME fig6, wide_linear, wide_power, modified, fig8, fig8_resolution or "
-        "resolution)");
+        "resolution; compare: exactly two, any names, the reference first)")(
+        "key", po::value<std::string>()->default_value("interface.strength_ratio"),
+        "compare: the varied key whose values pair the two sweeps' points");
   };
   program.body = [&ctx](const cli::CommonOptions& opts, const io::Parameters& p,
                         const po::variables_map& vm) {
@@ -784,9 +831,10 @@ int main(int argc, char** argv) {
       if (command == "convergence") return convergence(opts, p, vm, ctx);
       if (command == "rate") return rate(opts, p, vm, ctx);
       if (command == "claims") return claims(opts, vm, ctx);
+      if (command == "compare") return compare(opts, vm, ctx);
       throw io::InputError(io::input_message("command line", "command",
                                              command.empty() ? "missing" : "'" + command + "'",
-                                             "sweep, convergence, rate or claims"));
+                                             "sweep, convergence, rate, claims or compare"));
     } catch (const io::InputError&) {
       // Every rank fails alike on bad input; rank 0 alone says so.
       if (ctx.mpi->rank() != 0) return io::kExitInputError;

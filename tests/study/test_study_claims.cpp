@@ -10,6 +10,7 @@
 
 #include "cermet/io/errors.hpp"
 #include "study/claims.hpp"
+#include "study/compare_parts.hpp"
 
 namespace {
 
@@ -413,3 +414,42 @@ TEST(StudyClaims, MissingPartsAreNotResolvedNeverACrash) {
 }
 
 }  // namespace
+
+// Two sweeps point by point (compare_parts.hpp): the ratio changed/reference of three-seed samples
+// at cv 0.02 has the log-delta interval ratio·exp(±kH3) (hand computation above, Welch dof 4). A
+// doubled strength is a resolved rise, a 1 % change is not resolved, a point of one sweep only is
+// left out, and a critical angle of unfailed specimens (a lower bound) cannot show a fall.
+TEST(StudyCompare, RatiosOfTwoSweepsWithTheirIntervals) {
+  TableText ref({kRatio}), chg({kRatio});
+  ref.three({"0.5"}, {{kStrength, 0.6}, {kAngle, 1.0}}, {{"specimen_failed", "true"}});
+  ref.three({"1.0"}, {{kStrength, 1.0}, {kAngle, 2.0}}, {{"specimen_failed", "true"}});
+  ref.three({"2.5"}, {{kStrength, 1.2}, {kAngle, 3.0}}, {{"specimen_failed", "true"}});
+  chg.three({"0.5"}, {{kStrength, 1.2}, {kAngle, 1.01}}, {{"specimen_failed", "true"}});
+  // At 1.0 the changed sweep's specimens did not fail: its angles are final angles, lower bounds.
+  for (long seed = 1; seed <= 3; ++seed) {
+    const std::string f = TableText::num(1.0 + 0.02 * double(seed - 2));
+    chg.run({"1.0"}, seed,
+            {{kStrength, f}, {kAngle, ""}, {"specimen_failed", "false"}, {"final_angle_deg", f}});
+  }
+  const study::Parts parts = {{"coarse", ref.table()}, {"fine", chg.table()}};
+  const json c = study::compare_parts(parts, "coarse", "fine", kRatio, {kStrength, kAngle});
+  ASSERT_EQ(c["rows"].size(), 4u);  // 0.5 and 1.0, two metrics each; 2.5 is not in "fine"
+  const auto row = [&](double value, const std::string& metric) {
+    for (const auto& r : c["rows"])
+      if (r["value"] == value && r["metric"] == metric) return r;
+    return json();
+  };
+  const json doubled = row(0.5, kStrength);
+  EXPECT_NEAR(doubled["ratio"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(doubled["ratio_ci95"][0].get<double>(), 2.0 * std::exp(-kH3), 1e-5);
+  EXPECT_NEAR(doubled["ratio_ci95"][1].get<double>(), 2.0 * std::exp(kH3), 1e-5);
+  EXPECT_EQ(doubled["change"], "higher");
+  const json small = row(0.5, kAngle);
+  EXPECT_NEAR(small["ratio"].get<double>(), 1.01, 1e-12);
+  EXPECT_EQ(small["change"], "not resolved");  // 1.01·exp(−kH3) = 0.966 < 1
+  // Lower bounds of 1.0 against 2.0: the fall to 0.5 is not resolved (the true ratio may be 1).
+  const json bounded = row(1.0, kAngle);
+  EXPECT_EQ(bounded["bound"], "lower");
+  EXPECT_EQ(bounded["change"], "not resolved");
+  EXPECT_NE(study::comparison_markdown(c).find("| 0.5 | strength_normalized |"), std::string::npos);
+}
