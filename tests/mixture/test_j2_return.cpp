@@ -53,22 +53,56 @@ TEST(J2Return, PlaneStressReturnIsConsistentWithZeroSigmaZZ) {
 }
 
 TEST(J2Return, PlaneStressNewtonConvergesInAFewIterations) {
-  // From the radial-return starting guess the safeguarded Newton needs few iterations for small
-  // and large plastic steps alike (it runs for every yielding automaton every step).
+  // The iteration starts from the better of two lower bounds of the root (the Newton step from
+  // Δλ = 0 and the radial-return estimate) and stops a step early when the Newton error bound
+  // says the step lands within the tolerance. An MCA step takes a yielding automaton ~1e-4 past
+  // its yield stress: one evaluation there (the estimate is within (k·Δλ)² ~ 1e-8 of the root);
+  // two within 1 %; the large steps of FE load increments within 6 — the old start (radial
+  // estimate, then doubling to bracket) took 2–4, 3–4 and up to 6.
   const auto p = params();
-  for (const double scale : {1.0001, 1.01, 1.3, 3.0, 30.0}) {
+  for (const double scale : {1.000001, 1.0001, 1.01, 1.3, 3.0, 30.0}) {
     for (const PlaneStress3 dir : {PlaneStress3{1, 0, 0, 0}, PlaneStress3{1, -1, 0, 0},
                                    PlaneStress3{1, 1, 0, 0}, PlaneStress3{0.3, 0.2, 0.9, 0}}) {
       const double k = scale * sy / stress_intensity(dir);
       const PlaneStress3 trial{k * dir.xx, k * dir.yy, k * dir.xy, 0};
       const auto r = plane_stress_return(trial, 0.0, p);
       ASSERT_TRUE(r.yielded);
-      // The MCA's per-step returns are small (trial within 1 % of the yield surface): at most 4;
-      // steps far beyond yield (FE load increments) within 12.
-      EXPECT_LE(r.iterations, scale <= 1.01 ? 4 : 12)
+      EXPECT_LE(r.iterations, scale <= 1.0001 ? 1 : scale <= 1.01 ? 2 : 6)
           << scale << " dir " << dir.xx << "," << dir.yy << "," << dir.xy;
       EXPECT_NEAR(stress_intensity(apply_return(trial, r, true)),
                   sy + p.hardening_modulus_Pa * r.plastic_strain_increment, 1e-9 * sy);
+    }
+  }
+}
+
+TEST(J2Return, PlaneStressReturnMatchesABisectionOfTheConsistencyCondition) {
+  // An independent solve of the same scalar equation: bisection on Δλ of
+  // σ_eq(Δλ) = σ_y0 + H·(2/3)·Δλ·σ_eq(Δλ), 200 halvings (to the last bit), for MCA-sized and
+  // FE-sized steps in four directions. The returned mode factors must agree to 1e-10: the
+  // return's tolerance is 1e-12 σ_y0 on the residual, and dφ/dΔλ ~ k·σ turns that into ~1e-12
+  // on k·Δλ, well inside 1e-10 even where the early stop skipped the last check.
+  const auto p = params();
+  const double ka = E / (3 * (1 - nu)), kb = 2 * p.shear_modulus_Pa, H = p.hardening_modulus_Pa;
+  for (const double scale : {1.0000001, 1.0001, 1.01, 1.3, 3.0}) {
+    for (const PlaneStress3 dir : {PlaneStress3{1, 0, 0, 0}, PlaneStress3{1, -1, 0, 0},
+                                   PlaneStress3{1, 1, 0, 0}, PlaneStress3{0.3, 0.2, 0.9, 0}}) {
+      const double k = scale * sy / stress_intensity(dir);
+      const double a = 0.5 * k * (dir.xx + dir.yy), b = 0.5 * k * (dir.xx - dir.yy),
+                   s = k * dir.xy;
+      const auto phi = [&](double dl) {
+        const double fa = 1 / (1 + ka * dl), fb = 1 / (1 + kb * dl);
+        const double eq = std::sqrt(a * a * fa * fa + 3 * (b * b + s * s) * fb * fb);
+        return eq - sy - H * (2.0 / 3.0) * dl * eq;
+      };
+      double lo = 0, hi = 1e-6;
+      while (phi(hi) > 0) hi *= 2;
+      for (int i = 0; i < 200; ++i) (phi(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+      const double dl = 0.5 * (lo + hi);
+      const PlaneStress3 trial{a + b, a - b, s, 0};
+      const auto r = plane_stress_return(trial, 0.0, p);
+      ASSERT_TRUE(r.yielded);
+      EXPECT_NEAR(r.centre_scale, 1 / (1 + ka * dl), 1e-10) << scale;
+      EXPECT_NEAR(r.deviator_scale, 1 / (1 + kb * dl), 1e-10) << scale;
     }
   }
 }
