@@ -67,7 +67,9 @@ TEST(J2Return, PlaneStressNewtonConvergesInAFewIterations) {
       const PlaneStress3 trial{k * dir.xx, k * dir.yy, k * dir.xy, 0};
       const auto r = plane_stress_return(trial, 0.0, p);
       ASSERT_TRUE(r.yielded);
-      EXPECT_LE(r.iterations, scale <= 1.0001 ? 1 : scale <= 1.01 ? 2 : 6)
+      EXPECT_LE(r.iterations, scale <= 1.0001 ? 1
+                              : scale <= 1.01 ? 2
+                                              : 6)
           << scale << " dir " << dir.xx << "," << dir.yy << "," << dir.xy;
       EXPECT_NEAR(stress_intensity(apply_return(trial, r, true)),
                   sy + p.hardening_modulus_Pa * r.plastic_strain_increment, 1e-9 * sy);
@@ -87,8 +89,7 @@ TEST(J2Return, PlaneStressReturnMatchesABisectionOfTheConsistencyCondition) {
     for (const PlaneStress3 dir : {PlaneStress3{1, 0, 0, 0}, PlaneStress3{1, -1, 0, 0},
                                    PlaneStress3{1, 1, 0, 0}, PlaneStress3{0.3, 0.2, 0.9, 0}}) {
       const double k = scale * sy / stress_intensity(dir);
-      const double a = 0.5 * k * (dir.xx + dir.yy), b = 0.5 * k * (dir.xx - dir.yy),
-                   s = k * dir.xy;
+      const double a = 0.5 * k * (dir.xx + dir.yy), b = 0.5 * k * (dir.xx - dir.yy), s = k * dir.xy;
       const auto phi = [&](double dl) {
         const double fa = 1 / (1 + ka * dl), fb = 1 / (1 + kb * dl);
         const double eq = std::sqrt(a * a * fa * fa + 3 * (b * b + s * s) * fb * fb);

@@ -73,8 +73,8 @@ ReturnMapResult plane_stress_return(const PlaneStress3& trial, double eq_plastic
   double lo = 0.0;
   double hi = (r.trial_intensity / yield0 - 1.0) / std::min(ka, kb);
   if (!(hi < std::numeric_limits<double>::max())) hi = std::numeric_limits<double>::max();
-  const double dphi0 = -(ka * a * a + 3.0 * kb * dev2) / r.trial_intensity -
-                       H * (2.0 / 3.0) * r.trial_intensity;
+  const double dphi0 =
+      -(ka * a * a + 3.0 * kb * dev2) / r.trial_intensity - H * (2.0 / 3.0) * r.trial_intensity;
   // The radial-return estimate Δε̄_p ≈ (σ_eq − σ_y)/(3G + H), Δλ = (3/2)·Δε̄_p/σ_y_new, is exact
   // for a pure b/xy (deviatoric) state and below the root otherwise (the a mode is the softer,
   // k_a < k_b): the larger of the two lower bounds starts the iteration, which matters for the
