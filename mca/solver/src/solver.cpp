@@ -17,6 +17,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -568,10 +569,12 @@ void Solver::fused_sweep(double lf_mid, const stages::StepClock& clock) {
       if (finish[k]) stages::finish_flagged_pair<Flags::rotation>(flagged, k, events);
   };
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<WavefrontStage> sweep{
-      {stage_drift, StageKind::Automaton},       {stage_kinematics, StageKind::Pair},
-      {stage_mean_stress, StageKind::Automaton}, {stage_pair_update, StageKind::Pair},
-      {stage_automata, StageKind::Automaton},    {stage_bond_forces, StageKind::Pair}};
+  const std::array<WavefrontStage, 6> sweep{{{stage_drift, StageKind::Automaton},
+                                             {stage_kinematics, StageKind::Pair},
+                                             {stage_mean_stress, StageKind::Automaton},
+                                             {stage_pair_update, StageKind::Pair},
+                                             {stage_automata, StageKind::Automaton},
+                                             {stage_bond_forces, StageKind::Pair}}};
   std::fill(sweep_stage_s_.begin(), sweep_stage_s_.end(), 0.0);
   wavefront_->run(sweep, chunk_count_, settings_.threads, sweep_stage_s_.data());
   // The stages interleave: their wall time is the sweep's, shared by the time spent in each.

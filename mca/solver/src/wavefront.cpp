@@ -35,8 +35,8 @@ using Clock = std::chrono::steady_clock;
 
 /// Runs, in sweep order, the items (k, c) with c in [begin(k), end(k)).
 template <class Begin, class End>
-void sweep(const std::vector<WavefrontStage>& stages, const std::vector<int>& hi, long t_first,
-           long t_last, Begin begin, End end, double* seconds) {
+void sweep(StageList stages, const std::vector<int>& hi, long t_first, long t_last, Begin begin,
+           End end, double* seconds) {
   for (long T = t_first; T <= t_last; ++T)
     for (std::size_t k = 0; k < stages.size(); ++k) {
       const long c = T - hi[k];
@@ -49,7 +49,7 @@ void sweep(const std::vector<WavefrontStage>& stages, const std::vector<int>& hi
 
 }  // namespace
 
-void Wavefront::run(const std::vector<WavefrontStage>& stages, std::size_t chunks, int threads,
+void Wavefront::run(StageList stages, std::size_t chunks, int threads,
                     double* stage_seconds) const {
   if (stages.size() != lo_.size()) throw std::logic_error("cermet: wavefront stage count");
   if (chunks == 0) return;

@@ -43,6 +43,21 @@ struct WavefrontStage {
   StageKind kind;
 };
 
+/// The sweep's stages, not owned: a view of a std::array or std::vector of them (the solver's
+/// step builds its six on the stack, without an allocation per step).
+class StageList {
+ public:
+  template <class Container>
+  StageList(const Container& c)  // NOLINT(google-explicit-constructor): a view, like std::span
+      : data_(c.data()), size_(c.size()) {}
+  std::size_t size() const { return size_; }
+  const WavefrontStage& operator[](std::size_t k) const { return data_[k]; }
+
+ private:
+  const WavefrontStage* data_;
+  std::size_t size_;
+};
+
 class Wavefront {
  public:
   /// The stages in step order; the first may be of either kind (it depends on nothing).
@@ -51,8 +66,7 @@ class Wavefront {
   /// Runs every stage on every chunk of [0, chunks) once, each after what it needs, on up to
   /// `threads` threads. stage_seconds[t · stages + k] accumulates the time thread t spent in stage
   /// k (size ≥ threads · stages).
-  void run(const std::vector<WavefrontStage>& stages, std::size_t chunks, int threads,
-           double* stage_seconds) const;
+  void run(StageList stages, std::size_t chunks, int threads, double* stage_seconds) const;
 
   /// Threads that run() uses for this many chunks: ranges narrower than the dependency cone
   /// fall back to fewer threads.
