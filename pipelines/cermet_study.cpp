@@ -657,23 +657,35 @@ study::Parts parts_of(const po::variables_map& vm, bool claim_names = true) {
   return parts;
 }
 
+/// Options that only the commands which run the solver take; claims and compare read finished
+/// sweeps and reject them.
+const std::vector<const char*> kRunOptions = {"vary",  "seeds",  "seed-list",         "reuse-from",
+                                              "sizes", "safety", "reference-summary", "speeds",
+                                              "scene", "set"};
+
+/// The two files of a report command (STEM.json, STEM.md) and the summary's head, with the wall
+/// time since `start` and "command" = STEM (the caller renames it where they differ).
+json write_report(io::StagedOutput& out, const std::string& stem, const json& doc,
+                  const std::string& markdown, std::chrono::steady_clock::time_point start) {
+  io::write_text_atomically(out.file(stem + ".json"), doc.dump(2) + "\n");
+  io::write_text_atomically(out.file(stem + ".md"), markdown);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json summary = io::summary_header(kProgram, wall, 1);
+  summary["command"] = stem;
+  return summary;
+}
+
 /// claims: the paper's claims checked one by one on the study's parts (study/claims.hpp).
 int claims(const cli::CommonOptions& opts, const po::variables_map& vm, const Context& ctx) {
   const auto start = std::chrono::steady_clock::now();
-  reject_options(vm, "claims",
-                 {"vary", "seeds", "seed-list", "reuse-from", "sizes", "safety",
-                  "reference-summary", "speeds", "scene", "set"});
+  reject_options(vm, "claims", kRunOptions);
   const study::Parts parts = parts_of(vm);
   ctx.mpi->finalize();
   if (ctx.mpi->rank() != 0) return io::kExitOk;
   const json doc = study::evaluate_claims(parts);
   io::StagedOutput out(opts.out);
-  io::write_text_atomically(out.file("claims.json"), doc.dump(2) + "\n");
-  io::write_text_atomically(out.file("claims.md"), study::claims_markdown(doc));
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  json summary = io::summary_header(kProgram, wall, 1);
-  summary["command"] = "claims";
+  json summary = write_report(out, "claims", doc, study::claims_markdown(doc), start);
   summary["parts"] = doc["parts"];
   summary["missing_parts"] = doc["missing_parts"];
   json verdicts = json::object();
@@ -694,9 +706,7 @@ int claims(const cli::CommonOptions& opts, const po::variables_map& vm, const Co
 /// compare: two sweeps of the same points, the second against the first (study/compare_parts.hpp).
 int compare(const cli::CommonOptions& opts, const po::variables_map& vm, const Context& ctx) {
   const auto start = std::chrono::steady_clock::now();
-  reject_options(vm, "compare",
-                 {"vary", "seeds", "seed-list", "reuse-from", "sizes", "safety",
-                  "reference-summary", "speeds", "scene", "set"});
+  reject_options(vm, "compare", kRunOptions);
   const auto given = strings(vm, "part");
   if (given.size() != 2)
     throw io::InputError(io::input_message("command line", "--part",
@@ -714,11 +724,7 @@ int compare(const cli::CommonOptions& opts, const po::variables_map& vm, const C
   const json doc = study::compare_parts(parts, name(given[0]), name(given[1]), key,
                                         study::default_comparison_metrics());
   io::StagedOutput out(opts.out);
-  io::write_text_atomically(out.file("comparison.json"), doc.dump(2) + "\n");
-  io::write_text_atomically(out.file("comparison.md"), study::comparison_markdown(doc));
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  json summary = io::summary_header(kProgram, wall, 1);
+  json summary = write_report(out, "comparison", doc, study::comparison_markdown(doc), start);
   summary["command"] = "compare";
   summary["comparison"] = doc;
   summary["files"] = {"comparison.md", "comparison.json"};
