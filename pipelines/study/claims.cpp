@@ -558,7 +558,6 @@ PointSample sample_at(const Parts& parts, const std::string& part, const Point& 
   const RunTable& t = it->second;
   const bool has_status = t.has("status");
   const bool gradient = metric.rfind("gradient_", 0) == 0 && t.has("gradient_broken_bonds");
-  std::vector<double> values;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const bool match = std::all_of(point.begin(), point.end(), [&](const auto& kv) {
       return t.has(kv.first) && same_value(t.cell(r, kv.first), kv.second);
@@ -573,17 +572,20 @@ PointSample sample_at(const Parts& parts, const std::string& part, const Point& 
     ++ps.complete_runs;
     ps.seeds.push_back(seed);
     double x = t.number(r, metric);
+    bool bound = false;
     // paper-claims.md §2: an unfailed specimen bounds its critical angle and energy from below.
     if (metric == kAngle && !std::isfinite(x)) {
       x = t.number(r, "final_angle_deg");
-      if (std::isfinite(x)) ++ps.lower_bounds;
+      bound = std::isfinite(x);
     } else if (metric == kEnergy && std::isfinite(x) && t.cell(r, "specimen_failed") == "false") {
-      ++ps.lower_bounds;
+      bound = true;
     }
+    if (bound) ++ps.lower_bounds;
     if (gradient && t.number(r, "gradient_broken_bonds") > 0) ++ps.cracked_gradient_runs;
-    values.push_back(x);
+    ps.values.push_back(x);
+    ps.bounds.push_back(bound);
   }
-  ps.sample = sample_of(values);
+  ps.sample = sample_of(ps.values);
   return ps;
 }
 

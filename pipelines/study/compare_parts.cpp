@@ -1,6 +1,7 @@
 // Two sweeps point by point (compare_parts.hpp).
 #include "study/compare_parts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -26,13 +27,43 @@ std::string change_of(const Judgement& j) {
 
 std::string mean_text(const PointSample& s) {
   char buf[96];
-  const Interval i = mean_interval(s.sample);
+  Interval i = mean_interval(s.sample);
+  // A share's mean lies in [0, 1]: its interval is clipped there, as the claims clip it.
+  const std::string share = "_share";
+  if (i.defined && s.metric.size() >= share.size() &&
+      s.metric.compare(s.metric.size() - share.size(), share.size(), share) == 0)
+    i.low = std::max(0.0, i.low), i.high = std::min(1.0, i.high);
   if (i.defined)
     std::snprintf(buf, sizeof buf, "%.3g [%.3g, %.3g] (%ld)", s.sample.mean, i.low, i.high,
                   s.sample.n);
   else
     std::snprintf(buf, sizeof buf, "%.3g (%ld)", s.sample.mean, s.sample.n);
   return std::string(buf) + (s.lower_bounds > 0 ? " >=" : "");
+}
+
+/// The ratio changed/reference seed by seed over the seeds both samples have (statistics.hpp,
+/// paired_ratio). None when either side holds a lower bound: a bound paired with a value bounds
+/// nothing on its own, and the unpaired rule (judge_ratio) already says what the bounds allow.
+PairedRatio paired_change(const PointSample& changed, const PointSample& reference) {
+  if (changed.lower_bounds > 0 || reference.lower_bounds > 0) return {};
+  std::vector<double> a, b;
+  for (std::size_t k = 0; k < changed.seeds.size(); ++k) {
+    const auto it = std::find(reference.seeds.begin(), reference.seeds.end(), changed.seeds[k]);
+    if (it == reference.seeds.end()) continue;
+    a.push_back(changed.values[k]);
+    b.push_back(reference.values[std::size_t(it - reference.seeds.begin())]);
+  }
+  return paired_ratio(a, b);
+}
+
+std::string ratio_text(const json& ratio, const json& interval) {
+  char buf[96] = "-";
+  if (!interval.is_null())
+    std::snprintf(buf, sizeof buf, "%.3g [%.3g, %.3g]", ratio.get<double>(),
+                  interval[0].get<double>(), interval[1].get<double>());
+  else if (!ratio.is_null())
+    std::snprintf(buf, sizeof buf, "%.3g", ratio.get<double>());
+  return buf;
 }
 
 }  // namespace
@@ -68,8 +99,23 @@ json compare_parts(const Parts& parts, const std::string& reference, const std::
                   {"ratio", number_or_null(j.value)},
                   {"ratio_ci95", j.interval.defined ? json::array({j.interval.low, j.interval.high})
                                                     : json(nullptr)},
-                  {"change", change_of(j)}};
+                  {"change", change_of(j)},
+                  {"judged_by", "unpaired"}};
       if (!j.bound.empty()) row["bound"] = j.bound;
+      // The same seed is the same structure in both sweeps (the phase map does not depend on
+      // the automaton size, speed or time step): the paired ratio then judges the change.
+      const PairedRatio p = paired_change(b, a);
+      row["paired_seeds"] = p.n;
+      row["paired_ratio"] = p.n > 0 && p.value > 0.0 ? json(p.value) : json(nullptr);
+      row["paired_ratio_ci95"] =
+          p.interval.defined ? json::array({p.interval.low, p.interval.high}) : json(nullptr);
+      if (p.interval.defined) {
+        Judgement pj;
+        pj.value = p.value;
+        pj.interval = p.interval;
+        row["change"] = change_of(pj);
+        row["judged_by"] = "paired";
+      }
       out["rows"].push_back(row);
     }
   }
@@ -81,22 +127,27 @@ std::string comparison_markdown(const json& c) {
   const std::string ref = c["reference"], chg = c["changed"];
   os << "# " << chg << " against " << ref << "\n\n"
      << "Means with 95 % intervals over seeds (n); the ratio " << chg << " / " << ref
-     << " with its log-delta 95 % interval (docs/theory/statistics.md §2): a change is resolved "
-        "only when that interval lies wholly below or above 1. `>=` marks lower bounds "
-        "(specimens that had not failed by the angle limit).\n\n"
+     << " of the means with its log-delta 95 % interval, and the paired ratio: the geometric "
+        "mean of the per-seed ratios over the seeds both sweeps ran, with the Student-t interval "
+        "of their logarithms (docs/theory/statistics.md §2). The same seed is the same structure "
+        "in both, so the paired ratio, when it has an interval, decides the change; otherwise the "
+        "ratio of the means does. A change is resolved only when the interval that decides lies "
+        "wholly below or above 1. `>=` marks lower bounds (specimens that had not failed by the "
+        "angle limit); a point with lower bounds is not paired.\n\n"
      << "| " << c["key"].get<std::string>() << " | metric | " << ref << " | " << chg
-     << " | ratio [95 % CI] | change |\n|---|---|---|---|---|---|\n";
+     << " | ratio of means [95 % CI] | paired ratio [95 % CI] (seeds) | change |\n"
+     << "|---|---|---|---|---|---|---|\n";
   for (const auto& r : c["rows"]) {
-    char ratio[96] = "-";
-    if (!r["ratio_ci95"].is_null())
-      std::snprintf(ratio, sizeof ratio, "%.3g [%.3g, %.3g]", r["ratio"].get<double>(),
-                    r["ratio_ci95"][0].get<double>(), r["ratio_ci95"][1].get<double>());
-    else if (!r["ratio"].is_null())
-      std::snprintf(ratio, sizeof ratio, "%.3g", r["ratio"].get<double>());
     const std::string change = r["change"];
+    const bool paired = r.value("judged_by", "") == "paired";
+    std::string paired_text = "-";
+    if (r.contains("paired_ratio") && !r["paired_ratio"].is_null())
+      paired_text = ratio_text(r["paired_ratio"], r["paired_ratio_ci95"]) + " (" +
+                    std::to_string(r["paired_seeds"].get<long>()) + ")";
     os << "| " << r["value"].get<double>() << " | " << r["metric"].get<std::string>() << " | "
        << r["reference_text"].get<std::string>() << " | " << r["changed_text"].get<std::string>()
-       << " | " << ratio << " | " << (change == "not resolved" ? change : "**" + change + "**")
+       << " | " << ratio_text(r["ratio"], r["ratio_ci95"]) << " | " << paired_text << " | "
+       << (change == "not resolved" ? change : "**" + change + "**") << (paired ? " (paired)" : "")
        << " |\n";
   }
   return os.str();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <boost/math/distributions/students_t.hpp>
 
@@ -66,6 +67,25 @@ Interval ratio_interval(const Sample& a, const Sample& b, double level) {
   const double t = student_t_quantile(0.5 * (1.0 + level), welch_dof(qa, a.n, qb, b.n));
   const double h = t * std::sqrt(qa + qb);
   return {r * std::exp(-h), r * std::exp(h), true};
+}
+
+PairedRatio paired_ratio(const std::vector<double>& a, const std::vector<double>& b, double level) {
+  if (a.size() != b.size()) throw std::invalid_argument("paired_ratio: samples of unequal length");
+  PairedRatio out;
+  out.n = long(a.size());
+  std::vector<double> logs;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double r = a[k] / b[k];
+    if (!std::isfinite(a[k]) || !std::isfinite(b[k]) || !(r > 0.0) || !std::isfinite(r))
+      return out;  // a zero, a sign change or a missing value: no log ratio
+    logs.push_back(std::log(r));
+  }
+  const Sample s = sample_of(logs);
+  if (s.n < 1) return out;
+  out.value = std::exp(s.mean);
+  const Interval li = mean_interval(s, level);
+  if (li.defined) out.interval = {std::exp(li.low), std::exp(li.high), true};
+  return out;
 }
 
 Verdict verdict_in_range(const Interval& v, double low, double high) {

@@ -43,6 +43,20 @@ Interval difference_interval(const Sample& a, const Sample& b, double level = 0.
 /// have the same sign and are nonzero and n >= 2 for both.
 Interval ratio_interval(const Sample& a, const Sample& b, double level = 0.95);
 
+/// The ratio of two sweeps run on the same structures, seed by seed: a[k] and b[k] are one seed's
+/// values in each. Its value is the geometric mean of the per-seed ratios a[k]/b[k], its interval
+/// the Student-t interval (n - 1 dof) of their logarithms' mean, exponentiated: the paired test,
+/// which removes the spread between structures that the unpaired ratio_interval carries
+/// (docs/theory/statistics.md §2). Undefined unless n >= 2 and every value is finite, nonzero and
+/// of one sign; a and b of different lengths are a programming error (std::invalid_argument).
+struct PairedRatio {
+  double value = 0.0;
+  Interval interval;
+  long n = 0;
+};
+PairedRatio paired_ratio(const std::vector<double>& a, const std::vector<double>& b,
+                         double level = 0.95);
+
 /// What an interval says about a criterion "the value lies in [low, high]" (either bound may be
 /// -inf/+inf): reproduced when the whole interval lies inside, not reproduced when it lies wholly
 /// outside, not resolved when it straddles a bound or is undefined.

@@ -446,10 +446,70 @@ TEST(StudyCompare, RatiosOfTwoSweepsWithTheirIntervals) {
   EXPECT_EQ(doubled["change"], "higher");
   const json small = row(0.5, kAngle);
   EXPECT_NEAR(small["ratio"].get<double>(), 1.01, 1e-12);
-  EXPECT_EQ(small["change"], "not resolved");  // 1.01·exp(−kH3) = 0.966 < 1
+  // The ratio of the means does not resolve it (1.01·exp(−kH3) = 0.966 < 1), but every seed rose
+  // by exactly 1 %: the paired ratio has zero spread and decides a resolved rise.
+  EXPECT_LT(small["ratio_ci95"][0].get<double>(), 1.0);
+  EXPECT_EQ(small["judged_by"], "paired");
+  EXPECT_NEAR(small["paired_ratio_ci95"][0].get<double>(), 1.01, 1e-12);
+  EXPECT_EQ(small["change"], "higher");
   // Lower bounds of 1.0 against 2.0: the fall to 0.5 is not resolved (the true ratio may be 1).
   const json bounded = row(1.0, kAngle);
   EXPECT_EQ(bounded["bound"], "lower");
   EXPECT_EQ(bounded["change"], "not resolved");
+  EXPECT_EQ(bounded["judged_by"], "unpaired");  // a point with lower bounds is not paired
+  EXPECT_TRUE(bounded["paired_ratio"].is_null());
   EXPECT_NE(study::comparison_markdown(c).find("| 0.5 | strength_normalized |"), std::string::npos);
+}
+
+// The paired ratio (statistics.hpp, paired_ratio) against a hand computation: structures whose
+// strengths spread by ±20 % and rise by 4–6 % each. The ratio of the means, 1.05, has a log-delta
+// interval that straddles 1 (the structures' spread); the paired one is the t interval (2 dof,
+// t_{0.975,2} = 4.302653) of the three logs ln(1.05), ln(1.25/1.2), ln(0.85/0.8), exponentiated,
+// and resolves the rise. A seed run by one sweep only is not paired (two common seeds, 1 dof,
+// t_{0.975,1} = 12.7062), and a share of zero gives no paired ratio.
+TEST(StudyCompare, PairedRatioOverCommonSeedsDecidesTheChange) {
+  TableText ref({kRatio}), chg({kRatio});
+  const double r[3] = {1.0, 1.2, 0.8}, c[3] = {1.05, 1.25, 0.85};
+  for (long seed = 1; seed <= 3; ++seed) {
+    ref.run({"1.0"}, seed, {{kStrength, TableText::num(r[seed - 1])}, {"interface_share", "0"}});
+    chg.run({"1.0"}, seed, {{kStrength, TableText::num(c[seed - 1])}, {"interface_share", "0.1"}});
+    if (seed < 3) {  // point 2.0: seed 3 only in the reference
+      ref.run({"2.0"}, seed, {{kStrength, TableText::num(r[seed - 1])}});
+      chg.run({"2.0"}, seed, {{kStrength, TableText::num(c[seed - 1])}});
+    }
+  }
+  ref.run({"2.0"}, 3, {{kStrength, TableText::num(r[2])}});
+  const study::Parts parts = {{"a", ref.table()}, {"b", chg.table()}};
+  const json cmp = study::compare_parts(parts, "a", "b", kRatio, {kStrength, "interface_share"});
+  const auto row = [&](double value, const std::string& metric) {
+    for (const auto& x : cmp["rows"])
+      if (x["value"] == value && x["metric"] == metric) return x;
+    return json();
+  };
+  const double l[3] = {std::log(1.05), std::log(1.25 / 1.2), std::log(0.85 / 0.8)};
+  const double m = (l[0] + l[1] + l[2]) / 3.0;
+  const double sd = std::sqrt(
+      ((l[0] - m) * (l[0] - m) + (l[1] - m) * (l[1] - m) + (l[2] - m) * (l[2] - m)) / 2.0);
+  const double h = 4.302653 * sd / std::sqrt(3.0);
+  const json s = row(1.0, kStrength);
+  EXPECT_NEAR(s["ratio"].get<double>(), 1.05, 1e-12);
+  EXPECT_LT(s["ratio_ci95"][0].get<double>(), 1.0);  // cv 0.2 at 3 seeds: unpaired straddles 1
+  EXPECT_EQ(s["paired_seeds"], 3);
+  EXPECT_NEAR(s["paired_ratio"].get<double>(), std::exp(m), 1e-12);
+  EXPECT_NEAR(s["paired_ratio_ci95"][0].get<double>(), std::exp(m - h), 1e-6);
+  EXPECT_NEAR(s["paired_ratio_ci95"][1].get<double>(), std::exp(m + h), 1e-6);
+  EXPECT_GT(s["paired_ratio_ci95"][0].get<double>(), 1.0);
+  EXPECT_EQ(s["change"], "higher");
+  EXPECT_EQ(s["judged_by"], "paired");
+  const json two = row(2.0, kStrength);
+  const double m2 = 0.5 * (l[0] + l[1]), sd2 = std::abs(l[0] - l[1]) / std::sqrt(2.0);
+  EXPECT_EQ(two["paired_seeds"], 2);
+  EXPECT_NEAR(two["paired_ratio_ci95"][0].get<double>(),
+              std::exp(m2 - 12.7062 * sd2 / std::sqrt(2.0)), 1e-4);
+  const json share = row(1.0, "interface_share");
+  EXPECT_TRUE(share["paired_ratio"].is_null());  // zero in the reference: no log ratio
+  EXPECT_EQ(share["judged_by"], "unpaired");
+  // The share's own interval is clipped to [0, 1] in the text (the reference's is [0, 0]).
+  EXPECT_NE(share["reference_text"].get<std::string>().find("0 [0, 0]"), std::string::npos);
+  EXPECT_NE(study::comparison_markdown(cmp).find("(paired)"), std::string::npos);
 }

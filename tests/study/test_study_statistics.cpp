@@ -98,3 +98,38 @@ TEST(StudyStatistics, IntervalsCoverTheirLevel) {
           2.0),
       0.95, 0.012);
 }
+
+// The paired ratio over common seeds: each "structure" k draws a value x_k with a 30 % spread,
+// the changed sweep gives x_k·ρ·e^{ε_k} with a 2 % log noise ε_k; the interval of the geometric
+// mean ratio must cover ρ = 1.1 at its level (exact for log-normal noise: a t interval of the
+// logs' mean), and it is far narrower than the unpaired interval of the same data, which carries
+// the structures' spread. Same 4000 trials and tolerance as above.
+TEST(StudyStatistics, PairedRatioCoversItsLevelAndRemovesTheStructureSpread) {
+  std::mt19937_64 rng(20261221);
+  std::normal_distribution<double> structure(1.0, 0.3), noise(0.0, 0.02);
+  const double rho = 1.1;
+  double paired_width = 0.0, unpaired_width = 0.0;
+  const auto make = [&](int) {
+    std::vector<double> a(5), b(5);
+    for (int k = 0; k < 5; ++k) {
+      b[k] = std::abs(structure(rng)) + 0.1;
+      a[k] = b[k] * rho * std::exp(noise(rng));
+    }
+    const cs::PairedRatio p = cs::paired_ratio(a, b);
+    paired_width += p.interval.high - p.interval.low;
+    const cs::Interval u = cs::ratio_interval(cs::sample_of(a), cs::sample_of(b));
+    unpaired_width += u.high - u.low;
+    return p.interval;
+  };
+  EXPECT_NEAR(coverage(4000, make, rho), 0.95, 0.012);
+  EXPECT_LT(paired_width, 0.2 * unpaired_width);
+  // Undefined where a log ratio is: a zero, a sign change, a missing value; one pair gives a value
+  // but no interval.
+  EXPECT_FALSE(cs::paired_ratio({1.0, 0.0}, {1.0, 1.0}).interval.defined);
+  EXPECT_FALSE(cs::paired_ratio({1.0, -1.0}, {1.0, 1.0}).interval.defined);
+  EXPECT_FALSE(cs::paired_ratio({1.0, NAN}, {1.0, 1.0}).interval.defined);
+  const cs::PairedRatio one = cs::paired_ratio({2.0}, {1.0});
+  EXPECT_DOUBLE_EQ(one.value, 2.0);
+  EXPECT_FALSE(one.interval.defined);
+  EXPECT_THROW(cs::paired_ratio({1.0}, {1.0, 2.0}), std::invalid_argument);
+}
