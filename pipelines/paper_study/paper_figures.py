@@ -5,7 +5,8 @@ Writes into --results: fig6a.png, fig6b.png (strength, critical angle, fracture 
 interface strength ratio, mean and 95 % CI over seeds, every seed as a dot), fig7_ratio0.7.png and
 fig7_ratio2.5.png (crack patterns of seed 1 at the snapshot angles, one row), fig8.png (sigma_int
 in the central part at the comparison angle, narrow vs wide, one colour scale), load_curves.png
-(every point's load curve, mean and min-max band over seeds), hardening_slope.png, per-part run
+(every point's load curve, mean and min-max band over seeds), hardening_slope.png, resolution.png
+(the resolution part's metrics against the automaton size, every seed joined), per-part run
 and statistics tables (<part>_runs.csv, <part>_stats.csv; sweep_stats.csv is Fig. 6's) and
 README.md (tier, commands, versions, wall time and automaton-steps of every part, the claims).
 The intervals come from cermet-study's sweep_stats.csv (docs/theory/statistics.md); nothing here
@@ -372,6 +373,51 @@ def hardening(parts, out):
     return True
 
 
+def resolution(parts, out):
+    """resolution.png: each metric of the `resolution` part against the automaton size d, every
+    seed's runs joined by a thin line (the same structure at every d), the means with their 95 %
+    intervals, and the first-order line through the origin that a criterion without a length
+    scale predicts for the post-peak metrics (value ∝ d), drawn through the finest size's mean."""
+    part = parts.get("resolution")
+    key = "mca.automaton_size_um"
+    if not part or key not in part.axes:
+        return False
+    di = part.axes.index(key)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.6))
+    for ax, (metric, lab) in zip(axes, METRICS):
+        by_seed = {}
+        for p in part.points():
+            for r in part.runs_at(p):
+                by_seed.setdefault(r["seed"], []).append((num(p[di]), num(r.get(metric))))
+        for seed, xy in sorted(by_seed.items()):
+            xy.sort()
+            ax.plot([x for x, _ in xy], [y for _, y in xy], ".-", color="gray", alpha=0.5, lw=0.8,
+                    label="each seed" if seed == min(by_seed) else None)
+        xs, ms, los, his = [], [], [], []
+        for p in part.points():
+            m, lo, hi = interval(part.stat_at(p), metric)
+            xs.append(num(p[di])), ms.append(m), los.append(lo), his.append(hi)
+        xs, ms, los, his = map(np.array, (xs, ms, los, his))
+        err = np.where(np.isfinite([ms - los, his - ms]), [ms - los, his - ms], 0.0)
+        ax.errorbar(xs, ms, yerr=err, fmt="o", color="C3", capsize=4, label="mean, 95 % CI")
+        if metric != "strength_normalized" and len(xs) and np.isfinite(ms[np.argmin(xs)]):
+            x0 = xs[np.argmin(xs)]
+            line = np.linspace(0.0, xs.max(), 20)
+            ax.plot(line, ms[np.argmin(xs)] * line / x0, ":", color="C0",
+                    label="∝ d through the finest mean")
+        ax.set_xlim(0.0, 1.1 * xs.max())
+        ax.set_ylim(bottom=0.0)
+        ax.set_xlabel("automaton size d (µm)")
+        ax.set_ylabel(lab, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Part resolution: one point against the automaton size — every seed, and mean "
+                 "with 95 % CI over seeds", fontsize=9)
+    fig.tight_layout()
+    save(fig, out, "resolution.png", 130)
+    return True
+
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -485,6 +531,8 @@ def main():
         figures.append("load_curves.png")
     if hardening(parts, a.results):
         figures.append("hardening_slope.png")
+    if resolution(parts, a.results):
+        figures.append("resolution.png")
     for n, p in parts.items():
         shutil.copyfile(os.path.join(p.folder, "sweep.csv"), os.path.join(a.results, f"{n}_runs.csv"))
         if p.stats:

@@ -37,6 +37,7 @@ def main():
     r = run(common + ["--tier", "smoke", "--quiet"])
     assert r.returncode == 0, r.stderr[-3000:]
     for f in ("fig6a.png", "fig6b.png", "fig8.png", "load_curves.png", "hardening_slope.png",
+              "resolution.png",
               "fig7_ratio2.5.png", "claims.md", "claims.json", "README.md", "summary.json",
               "sweep_stats.csv", "fig6_runs.csv", "fig8_stats.csv"):
         assert os.path.isfile(os.path.join(results, f)) and os.path.getsize(
@@ -62,7 +63,7 @@ def main():
     with open(os.path.join(results, "summary.json")) as f:
         summary = json.load(f)
     total = 0.0
-    for part in ("fig6", "fig8"):
+    for part in ("fig6", "fig8", "resolution"):
         with open(os.path.join(results, f"{part}_runs.csv")) as f:
             total += sum(float(q["steps"]) * float(q["automata"]) for q in csv.DictReader(f))
     assert abs(summary["automaton_steps"] - total) <= 1e-9 * total, (summary["automaton_steps"],
