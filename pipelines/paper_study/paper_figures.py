@@ -87,6 +87,13 @@ def save(fig, out, name, dpi):
     plt.close(fig)
 
 
+def finish(fig, out, name, title):
+    """A figure's title, layout and file (130 dpi): the common end of the one-row panel figures."""
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    save(fig, out, name, 130)
+
+
 def interval(stat, metric):
     """(mean, low, high) of a metric at a point from sweep_stats.csv; low/high nan if undefined."""
     if stat is None:
@@ -366,10 +373,8 @@ def hardening(parts, out):
         ax.set_xticklabels([part.label(p) for p in part.points()], fontsize=8)
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
-    fig.suptitle("Slopes of the bending load curve, pre-fracture state (fracture off) — mean and "
-                 "95 % CI over seeds", fontsize=9)
-    fig.tight_layout()
-    save(fig, out, "hardening_slope.png", 130)
+    finish(fig, out, "hardening_slope.png", "Slopes of the bending load curve, pre-fracture state "
+           "(fracture off) — mean and 95 % CI over seeds")
     return True
 
 
@@ -410,11 +415,9 @@ def resolution(parts, out):
         ax.set_xlabel("automaton size d (µm)")
         ax.set_ylabel(lab, fontsize=8)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    fig.suptitle("Part resolution: one point against the automaton size — every seed, and mean "
-                 "with 95 % CI over seeds", fontsize=9)
-    fig.tight_layout()
-    save(fig, out, "resolution.png", 130)
+        ax.legend(fontsize=7)
+    finish(fig, out, "resolution.png", "Part resolution: one point against the automaton size — "
+           "every seed, and mean with 95 % CI over seeds")
     return True
 
 

@@ -583,7 +583,6 @@ PointSample sample_at(const Parts& parts, const std::string& part, const Point& 
     if (bound) ++ps.lower_bounds;
     if (gradient && t.number(r, "gradient_broken_bonds") > 0) ++ps.cracked_gradient_runs;
     ps.values.push_back(x);
-    ps.bounds.push_back(bound);
   }
   ps.sample = sample_of(ps.values);
   return ps;
@@ -646,10 +645,7 @@ Judgement judge_share(const PointSample& s, double low, double high) {
   Judgement j;
   if (missing_hints(j, {&s})) return j;
   j.value = s.sample.mean;
-  j.interval = mean_interval(s.sample);
-  if (j.interval.defined)  // a share's mean lies in [0, 1]: the interval is clipped to it
-    j.interval.low = std::max(0.0, j.interval.low),
-    j.interval.high = std::min(1.0, j.interval.high);
+  j.interval = clipped(mean_interval(s.sample), 0.0, 1.0);  // a share's mean lies in [0, 1]
   sample_hints(j, {&s});
   j.verdict = verdict_in_range(j.interval, low, high);
   interval_hints(j, low, high);

@@ -73,7 +73,6 @@ struct PointSample {
   long cracked_gradient_runs = 0;
   std::vector<long> seeds;     ///< the complete runs' structure seeds, in table order
   std::vector<double> values;  ///< the metric of each of those runs (NaN where its cell is empty)
-  std::vector<bool> bounds;    ///< whether that value is a lower bound (see lower_bounds)
   bool part_missing = false;
   std::string label() const;  ///< "fig6 strength_ratio=2.5"
 };

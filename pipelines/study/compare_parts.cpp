@@ -18,21 +18,20 @@ json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr
 
 /// "resolved" when the ratio's interval excludes 1, else "not resolved"; a ratio that is only a
 /// bound of the true one is resolved only on the side it bounds (judge_ratio's rule).
-std::string change_of(const Judgement& j) {
-  if (!j.interval.defined) return "not resolved";
-  if (j.interval.high < 1.0) return j.bound == "lower" ? "not resolved" : "lower";
-  if (j.interval.low > 1.0) return j.bound == "upper" ? "not resolved" : "higher";
+std::string change_of(const Interval& i, const std::string& bound = "") {
+  if (!i.defined) return "not resolved";
+  if (i.high < 1.0) return bound == "lower" ? "not resolved" : "lower";
+  if (i.low > 1.0) return bound == "upper" ? "not resolved" : "higher";
   return "not resolved";
 }
+
+/// The study tables' shares (interface_share, interface_share_all_causes, ..._share).
+bool is_share(const std::string& metric) { return metric.find("_share") != std::string::npos; }
 
 std::string mean_text(const PointSample& s) {
   char buf[96];
   Interval i = mean_interval(s.sample);
-  // A share's mean lies in [0, 1]: its interval is clipped there, as the claims clip it.
-  const std::string share = "_share";
-  if (i.defined && s.metric.size() >= share.size() &&
-      s.metric.compare(s.metric.size() - share.size(), share.size(), share) == 0)
-    i.low = std::max(0.0, i.low), i.high = std::min(1.0, i.high);
+  if (is_share(s.metric)) i = clipped(i, 0.0, 1.0);  // as the claims show it (judge_share)
   if (i.defined)
     std::snprintf(buf, sizeof buf, "%.3g [%.3g, %.3g] (%ld)", s.sample.mean, i.low, i.high,
                   s.sample.n);
@@ -99,21 +98,18 @@ json compare_parts(const Parts& parts, const std::string& reference, const std::
                   {"ratio", number_or_null(j.value)},
                   {"ratio_ci95", j.interval.defined ? json::array({j.interval.low, j.interval.high})
                                                     : json(nullptr)},
-                  {"change", change_of(j)},
+                  {"change", change_of(j.interval, j.bound)},
                   {"judged_by", "unpaired"}};
       if (!j.bound.empty()) row["bound"] = j.bound;
       // The same seed is the same structure in both sweeps (the phase map does not depend on
       // the automaton size, speed or time step): the paired ratio then judges the change.
       const PairedRatio p = paired_change(b, a);
       row["paired_seeds"] = p.n;
-      row["paired_ratio"] = p.n > 0 && p.value > 0.0 ? json(p.value) : json(nullptr);
+      row["paired_ratio"] = number_or_null(p.value);
       row["paired_ratio_ci95"] =
           p.interval.defined ? json::array({p.interval.low, p.interval.high}) : json(nullptr);
       if (p.interval.defined) {
-        Judgement pj;
-        pj.value = p.value;
-        pj.interval = p.interval;
-        row["change"] = change_of(pj);
+        row["change"] = change_of(p.interval);
         row["judged_by"] = "paired";
       }
       out["rows"].push_back(row);

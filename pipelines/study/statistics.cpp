@@ -1,5 +1,6 @@
 #include "study/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -71,7 +72,7 @@ Interval ratio_interval(const Sample& a, const Sample& b, double level) {
 
 PairedRatio paired_ratio(const std::vector<double>& a, const std::vector<double>& b, double level) {
   if (a.size() != b.size()) throw std::invalid_argument("paired_ratio: samples of unequal length");
-  PairedRatio out;
+  PairedRatio out;  // value NaN, interval undefined until shown otherwise
   out.n = long(a.size());
   std::vector<double> logs;
   for (std::size_t k = 0; k < a.size(); ++k) {
@@ -81,11 +82,16 @@ PairedRatio paired_ratio(const std::vector<double>& a, const std::vector<double>
     logs.push_back(std::log(r));
   }
   const Sample s = sample_of(logs);
-  if (s.n < 1) return out;
+  if (s.n < 1) return out;  // no common seed
   out.value = std::exp(s.mean);
   const Interval li = mean_interval(s, level);
   if (li.defined) out.interval = {std::exp(li.low), std::exp(li.high), true};
   return out;
+}
+
+Interval clipped(Interval i, double low, double high) {
+  if (i.defined) i.low = std::max(low, i.low), i.high = std::min(high, i.high);
+  return i;
 }
 
 Verdict verdict_in_range(const Interval& v, double low, double high) {

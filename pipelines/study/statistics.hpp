@@ -3,6 +3,7 @@
 // so every reported value carries its sample, and every comparison carries a 95 % interval.
 // Rules: docs/theory/statistics.md (Student-t intervals of means, Welch intervals of differences,
 // log-delta intervals of ratios, and the three verdicts of an interval against a criterion).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -50,12 +51,15 @@ Interval ratio_interval(const Sample& a, const Sample& b, double level = 0.95);
 /// (docs/theory/statistics.md §2). Undefined unless n >= 2 and every value is finite, nonzero and
 /// of one sign; a and b of different lengths are a programming error (std::invalid_argument).
 struct PairedRatio {
-  double value = 0.0;
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< NaN where undefined
   Interval interval;
   long n = 0;
 };
 PairedRatio paired_ratio(const std::vector<double>& a, const std::vector<double>& b,
                          double level = 0.95);
+
+/// The interval cut to [low, high], the support of the quantity (a share's mean lies in [0, 1]).
+Interval clipped(Interval i, double low, double high);
 
 /// What an interval says about a criterion "the value lies in [low, high]" (either bound may be
 /// -inf/+inf): reproduced when the whole interval lies inside, not reproduced when it lies wholly

@@ -472,7 +472,9 @@ TEST(StudyCompare, PairedRatioOverCommonSeedsDecidesTheChange) {
   const double r[3] = {1.0, 1.2, 0.8}, c[3] = {1.05, 1.25, 0.85};
   for (long seed = 1; seed <= 3; ++seed) {
     ref.run({"1.0"}, seed, {{kStrength, TableText::num(r[seed - 1])}, {"interface_share", "0"}});
-    chg.run({"1.0"}, seed, {{kStrength, TableText::num(c[seed - 1])}, {"interface_share", "0.1"}});
+    chg.run(
+        {"1.0"}, seed,
+        {{kStrength, TableText::num(c[seed - 1])}, {"interface_share", seed == 3 ? "0.3" : "0"}});
     if (seed < 3) {  // point 2.0: seed 3 only in the reference
       ref.run({"2.0"}, seed, {{kStrength, TableText::num(r[seed - 1])}});
       chg.run({"2.0"}, seed, {{kStrength, TableText::num(c[seed - 1])}});
@@ -509,7 +511,8 @@ TEST(StudyCompare, PairedRatioOverCommonSeedsDecidesTheChange) {
   const json share = row(1.0, "interface_share");
   EXPECT_TRUE(share["paired_ratio"].is_null());  // zero in the reference: no log ratio
   EXPECT_EQ(share["judged_by"], "unpaired");
-  // The share's own interval is clipped to [0, 1] in the text (the reference's is [0, 0]).
-  EXPECT_NE(share["reference_text"].get<std::string>().find("0 [0, 0]"), std::string::npos);
+  // Shares 0, 0, 0.3: mean 0.1, s = 0.1732, t interval 0.1 -+ 4.302653 s / sqrt(3) = [-0.33, 0.53],
+  // shown clipped to the share's support [0, 1].
+  EXPECT_EQ(share["changed_text"].get<std::string>(), "0.1 [0, 0.53] (3)");
   EXPECT_NE(study::comparison_markdown(cmp).find("(paired)"), std::string::npos);
 }

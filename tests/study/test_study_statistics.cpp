@@ -103,7 +103,9 @@ TEST(StudyStatistics, IntervalsCoverTheirLevel) {
 // the changed sweep gives x_k·ρ·e^{ε_k} with a 2 % log noise ε_k; the interval of the geometric
 // mean ratio must cover ρ = 1.1 at its level (exact for log-normal noise: a t interval of the
 // logs' mean), and it is far narrower than the unpaired interval of the same data, which carries
-// the structures' spread. Same 4000 trials and tolerance as above.
+// the structures' spread: expected width ratio ~ (2 % · t_{.975,4}) / (√2 · ~27 % cv · t_Welch)
+// ≈ 0.07, asserted below 0.2 for margin over the trials' scatter. Same 4000 trials and tolerance as
+// above.
 TEST(StudyStatistics, PairedRatioCoversItsLevelAndRemovesTheStructureSpread) {
   std::mt19937_64 rng(20261221);
   std::normal_distribution<double> structure(1.0, 0.3), noise(0.0, 0.02);
@@ -130,6 +132,7 @@ TEST(StudyStatistics, PairedRatioCoversItsLevelAndRemovesTheStructureSpread) {
   EXPECT_FALSE(cs::paired_ratio({1.0, NAN}, {1.0, 1.0}).interval.defined);
   const cs::PairedRatio one = cs::paired_ratio({2.0}, {1.0});
   EXPECT_DOUBLE_EQ(one.value, 2.0);
+  EXPECT_TRUE(std::isnan(cs::paired_ratio({1.0, 0.0}, {1.0, 1.0}).value));
   EXPECT_FALSE(one.interval.defined);
   EXPECT_THROW(cs::paired_ratio({1.0}, {1.0, 2.0}), std::invalid_argument);
 }
