@@ -120,6 +120,13 @@ stages::BondForceView bond_force_view(const AutomatonArrays& a, PairArrays& p, L
           S};
 }
 
+/// The pairs' forces and the automata's sums (stages::gather_forces).
+stages::GatherView gather_view_of(AutomatonArrays& a, const PairArrays& p,
+                                  const LatticeRuns& runs) {
+  return {p.fx.data(), p.fy.data(), p.torque_i.data(), p.torque_j.data(),
+          a.fx.data(), a.fy.data(), a.torque.data(),   runs.zeros.data()};
+}
+
 /// The averaged-stress view of the state (stages::averaged_stress).
 stages::FaceStressView face_stress_view(AutomatonArrays& a, const PairArrays& p,
                                         const LatticeRuns& runs) {
@@ -319,7 +326,9 @@ void Solver::build_sweep() {
   runs.needs_finish.assign(pairs.size(), 0);
   wavefront_ = std::make_unique<Wavefront>(
       std::vector<StageKind>{StageKind::Automaton, StageKind::Pair, StageKind::Automaton,
-                             StageKind::Pair, StageKind::Automaton, StageKind::Pair});
+                             StageKind::Pair, StageKind::Automaton, StageKind::Pair,
+                             StageKind::Automaton});
+  regather_chunk_.assign(chunk_count_, 0);
   sweep_stage_s_.assign(std::size_t(std::max(1, settings_.threads)) * wavefront_->stage_count(),
                         0.0);
 }
@@ -568,13 +577,21 @@ void Solver::fused_sweep(double lf_mid, const stages::StepClock& clock) {
     for (std::size_t k = pair_chunk_begin_[chunk]; k < pair_chunk_begin_[chunk + 1]; ++k)
       if (finish[k]) stages::finish_flagged_pair<Flags::rotation>(flagged, k, events);
   };
+  // Each automaton's lattice force, summed in slot order one chunk behind the bond forces, while
+  // its pairs' forces are still in cache; gather_and_kick adds the cylinders' and the contacts'.
+  const stages::GatherView gather_view = gather_view_of(a, p, runs);
+  const auto stage_gather = [&](std::size_t chunk) {
+    const auto [first, last] = runs.face_runs(chunk);
+    stages::gather_forces<Flags::rotation>(gather_view, first, last);
+  };
   const auto start = std::chrono::steady_clock::now();
-  const std::array<WavefrontStage, 6> sweep{{{stage_drift, StageKind::Automaton},
+  const std::array<WavefrontStage, 7> sweep{{{stage_drift, StageKind::Automaton},
                                              {stage_kinematics, StageKind::Pair},
                                              {stage_mean_stress, StageKind::Automaton},
                                              {stage_pair_update, StageKind::Pair},
                                              {stage_automata, StageKind::Automaton},
-                                             {stage_bond_forces, StageKind::Pair}}};
+                                             {stage_bond_forces, StageKind::Pair},
+                                             {stage_gather, StageKind::Automaton}}};
   std::fill(sweep_stage_s_.begin(), sweep_stage_s_.end(), 0.0);
   wavefront_->run(sweep, chunk_count_, settings_.threads, sweep_stage_s_.data());
   // The stages interleave: their wall time is the sweep's, shared by the time spent in each.
@@ -582,11 +599,14 @@ void Solver::fused_sweep(double lf_mid, const stages::StepClock& clock) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   constexpr StepStage kSweepStage[] = {StepStage::Drift,      StepStage::Kinematics,
                                        StepStage::MeanStress, StepStage::PairUpdate,
-                                       StepStage::Automata,   StepStage::BondForces};
+                                       StepStage::Automata,   StepStage::BondForces,
+                                       StepStage::GatherKick};
+  static_assert(std::size(kSweepStage) == sweep.size());
   double busy = 0;
   for (double sec : sweep_stage_s_) busy += sec;
   for (std::size_t t = 0; t < sweep_stage_s_.size(); ++t)
-    stage_time_s_[int(kSweepStage[t % 6])] += busy > 0 ? wall * sweep_stage_s_[t] / busy : 0.0;
+    stage_time_s_[int(kSweepStage[t % sweep.size()])] +=
+        busy > 0 ? wall * sweep_stage_s_[t] / busy : 0.0;
 }
 
 template <bool Rotation, bool PlaneStrain>
@@ -606,8 +626,10 @@ void Solver::test_deferred_bonds() {
                                   a.sxy[i] + (a.sxy[j] - a.sxy[i]) * f,
                                   PlaneStrain ? a.szz[i] + (a.szz[j] - a.szz[i]) * f : 0.0};
     if (mixture::drucker_prager_exceeded(c, p.compression_tension_ratio[k],
-                                         p.compressive_strength_Pa[k]))
+                                         p.compressive_strength_Pa[k])) {
       stages::finish_flagged_pair<Rotation>(flagged, k, events);
+      mark_regather(i, j);
+    }
   }
 }
 
@@ -634,23 +656,32 @@ bool Solver::neighbour_lists_stale() const {
          cylinder_travel_since_rebuild_ > half_skin;
 }
 
+void Solver::mark_regather(std::uint32_t i, std::uint32_t j) {
+  for (const std::uint32_t id : {i, j})
+    regather_chunk_[std::size_t(std::upper_bound(chunk_begin_.begin(), chunk_begin_.end(), id) -
+                                chunk_begin_.begin()) -
+                    1] = 1;
+}
+
 template <bool Rotation>
 void Solver::gather_and_kick(double lf_new, const stages::StepClock& clock) {
-  // Each automaton sums its pairs' forces in slot order, then the cylinders' and the cell-list
-  // contacts', then the second half kick.
+  // The sweep summed each automaton's lattice forces in slot order; a chunk with a pair whose
+  // force changed after the sweep (a deferred surface bond that broke, the bonds of an automaton
+  // beyond its ultimate strain) sums them again, the same call on the same forces as if it had
+  // run here. Then the cylinders' and the cell-list contacts' forces, then the second half kick.
   AutomatonArrays& a = model_.automata;
-  const PairArrays& p = model_.pairs;
   const ContactArrays& ct = model_.contacts;
   const LatticeRuns& runs = *runs_;
   const stages::KickView kick = stages::kick_view_of(a);
   const bool damping = settings_.effects.damping;
-  const stages::GatherView gather_view{p.fx.data(),       p.fy.data(),      p.torque_i.data(),
-                                       p.torque_j.data(), a.fx.data(),      a.fy.data(),
-                                       a.torque.data(),   runs.zeros.data()};
+  const stages::GatherView gather_view = gather_view_of(a, model_.pairs, runs);
   parallel_chunks(chunk_count_, settings_.threads, [&](std::size_t chunk) {
     const std::size_t b = chunk_begin_[chunk], e = chunk_begin_[chunk + 1];
-    const auto [first, last] = runs.face_runs(chunk);
-    stages::gather_forces<Rotation>(gather_view, first, last);
+    if (regather_chunk_[chunk]) {
+      const auto [first, last] = runs.face_runs(chunk);
+      stages::gather_forces<Rotation>(gather_view, first, last);
+      regather_chunk_[chunk] = 0;
+    }
     double* afx = a.fx.data();
     double* afy = a.fy.data();
     double* atq = a.torque.data();
@@ -693,6 +724,7 @@ void Solver::fail_automata_beyond_ultimate_strain() {
       breaks_.push_back(ev);
       p.sigma[k] = p.tau[k] = 0.0;
       p.fx[k] = p.fy[k] = p.torque_i[k] = p.torque_j[k] = 0.0;
+      mark_regather(p.i[k], p.j[k]);
     }
   }
 }

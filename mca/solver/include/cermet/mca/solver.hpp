@@ -2,8 +2,9 @@
 // The explicit MCA solver: velocity Verlet (kick–drift–kick) for translations and spins, with the
 // time step split into named stages (after LAMMPS's Verlet::run), each timed (StepStage):
 //   drift → pair kinematics → mean-stress increments → pair elastic update → automaton tensors and
-//   plasticity → bond forces and fracture → contacts → rigid bodies → gather → kick → grips.
-// The first six run fused, chunk by chunk, in one sweep over the automata (wavefront.hpp); the
+//   plasticity → bond forces and fracture → lattice-force gather → contacts → rigid bodies →
+//   their forces added → kick → grips.
+// The first seven run fused, chunk by chunk, in one sweep over the automata (wavefront.hpp); the
 // stage functions are in src/stages/. Effects are decided once (docs/theory/file-contract.md §5):
 // plasticity, fracture, rotation and the plane model select one of 16 compiled kernels for the
 // lattice stages (the others are compiled per rotation only); damping selects a compiled variant
@@ -140,6 +141,9 @@ class Solver {
   bool neighbour_lists_stale() const;
   template <bool Rotation>
   void gather_and_kick(double load_factor_new, const stages::StepClock& clock);
+  /// Flags the chunks of automata i and j: a pair of theirs changed its force after the sweep
+  /// summed it, so gather_and_kick sums their chunks' lattice forces again.
+  void mark_regather(std::uint32_t i, std::uint32_t j);
   double friction_coefficient() const;  ///< μ, 0 with effects.friction off
   stages::StepClock step_clock() const;
   stages::FlaggedPairContext flagged_pair_context();
@@ -172,6 +176,7 @@ class Solver {
   std::vector<std::size_t> pair_chunk_begin_;          ///< chunk_count_ + 1 pair offsets
   std::vector<std::vector<BreakEvent>> chunk_breaks_;  ///< this step's breaks, per chunk
   std::vector<double> chunk_move2_;    ///< largest squared move since the last rebuild, per chunk
+  std::vector<std::uint8_t> regather_chunk_;  ///< chunks whose lattice forces changed after the sweep
   std::vector<double> sweep_stage_s_;  ///< per thread and stage, seconds of the current sweep
   std::unique_ptr<Wavefront> wavefront_;
   std::vector<std::uint32_t> ext_touched_;  ///< automata a cylinder pushes this step (sorted)

@@ -44,7 +44,7 @@ struct WavefrontStage {
 };
 
 /// The sweep's stages, not owned: a view of a std::array or std::vector of them (the solver's
-/// step builds its six on the stack, without an allocation per step).
+/// step builds its seven on the stack, without an allocation per step).
 class StageList {
  public:
   template <class Container>
