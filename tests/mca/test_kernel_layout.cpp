@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "cermet/mca/uniaxial.hpp"
 #include "mca_test_support.hpp"
@@ -128,4 +129,101 @@ TEST(KernelLayout, VectorLoopsEqualTheirScalarRemainderThroughPlasticFlow) {
   EXPECT_GT(max_ep, 0.01);  // plastic flow well past yield (ε_y ≈ 0.0017)
   test_support::expect_same_state(vector, scalar);
   test_support::expect_same_state(vector, two);
+}
+
+// The fused sweep sums each automaton's lattice forces one chunk behind the bond stage; a pair
+// whose force changes after the sweep (a deferred surface bond that breaks in the patch-fit test,
+// the bonds of an automaton beyond its ultimate strain) must have its automata summed again, or
+// they kick with the broken bond's last force for a step. After every step with a new break of a
+// beam bent through fracture (and every 50th), each automaton away from the cylinders must hold
+// exactly the slot-order sum of its pairs' forces plus its contacts' (the same additions in the
+// same order, so bitwise: the face runs' absent slots add +0). A missed re-gather leaves a whole
+// bond force, ~σ·S, in the sum.
+struct GatherCheck {
+  long steps = 0, mismatches = 0;
+  std::size_t breaks = 0, ultimate_strain_breaks = 0, checked_breaks = 0;
+};
+GatherCheck gather_through_fracture(const std::string& ini) {
+  test_support::SceneRun run(test_support::scene_from_ini(ini));
+  const Model& m = *run.model;
+  const auto& a = m.automata;
+  const auto& p = m.pairs;
+  const auto& ct = m.contacts;
+  const double d = m.geometry().size_m;
+  std::vector<std::uint8_t> near_cylinder(a.size(), 0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (const auto& c : m.cylinders)
+      if (std::hypot(a.ref_x[i] - c.centre_x_m, a.ref_y[i] - c.centre_y_m) <
+          c.radius_m + c.patch_half_width_m + 6 * d)
+        near_cylinder[i] = 1;
+  GatherCheck out;
+  while (!run.scenario->finished(*run.solver)) {
+    const std::size_t before = run.solver->breaks().size();
+    run.solver->run_steps(1);
+    ++out.steps;
+    if (out.steps % 20 == 0) run.scenario->observe(*run.solver);
+    if (run.solver->breaks().size() == before && out.steps % 50 != 0) continue;
+    out.checked_breaks += run.solver->breaks().size() - before;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (near_cylinder[i]) continue;
+      double fx = 0, fy = 0;
+      for (std::uint32_t s = a.slot_begin[i]; s < a.slot_begin[i + 1]; ++s) {
+        const std::uint32_t k = a.slots[s] & kSlotIndexMask;
+        const double sign = (a.slots[s] & kSlotIsJ) ? -1.0 : 1.0;
+        fx += sign * p.fx[k];
+        fy += sign * p.fy[k];
+      }
+      if (!ct.slot_begin.empty())
+        for (std::uint32_t s = ct.slot_begin[i]; s < ct.slot_begin[i + 1]; ++s) {
+          const std::uint32_t c = ct.slots[s] & kSlotIndexMask;
+          const double sign = (ct.slots[s] & kSlotIsJ) ? -1.0 : 1.0;
+          fx += sign * ct.fx[c];
+          fy += sign * ct.fy[c];
+        }
+      if (fx != a.fx[i] || fy != a.fy[i]) ++out.mismatches;
+    }
+  }
+  out.breaks = run.solver->breaks().size();
+  for (const auto& b : run.solver->breaks())
+    out.ultimate_strain_breaks +=
+        b.cause == BreakCause::UltimateStrain && !near_cylinder[b.i] && !near_cylinder[b.j];
+  std::printf(
+      "steps %ld, breaks %zu (ultimate strain, checked %zu), mismatched automaton-steps %ld\n",
+      out.steps, out.breaks, out.ultimate_strain_breaks, out.mismatches);
+  return out;
+}
+
+TEST(KernelLayout, EveryAutomatonKicksWithTheForcesOfItsPairsAfterADeferredBreak) {
+  // The composite beam bent with the patch fit: its first bonds break at the tension face, in the
+  // deferred test.
+  const GatherCheck c = gather_through_fracture(
+      std::string(test_support::kSmallCompositeBeamScene) + "boundary_stress = patch_fit\n" + R"(
+[bending]
+span_um = 36
+support_radius_um = 3
+mandrel_radius_um = 3
+velocity_m_per_s = 4
+max_angle_deg = 4
+)");
+  ASSERT_GT(c.checked_breaks, 5u);  // the beam breaks: the test saw the post-sweep changes
+  EXPECT_EQ(c.mismatches, 0);
+}
+
+TEST(KernelLayout, EveryAutomatonKicksWithTheForcesOfItsPairsAfterAnUltimateStrainRelease) {
+  // The binder bar pulled past its ultimate strain, with fracture on: automata in the neck, far
+  // from any cylinder, release their bonds. A NiCr whose ultimate strain (3 %) comes long before
+  // its Drucker–Prager strength (5 GPa), so the automata fail first.
+  const std::string material = ::testing::TempDir() + "gather_test_NiCr.ini";
+  {
+    std::ofstream f(material);
+    f << "[material]\nname = NiCr_brittle\nE_GPa = 210\npoisson_ratio = 0.30\n"
+         "density_kg_per_m3 = 8400\nyield_stress_MPa = 350\ntangent_modulus_GPa = 2.0\n"
+         "ultimate_strain = 0.03\ntensile_strength_MPa = 5000\nstrength_ratio = 3\n";
+  }
+  std::string ini = test_support::kBinderBarScene;
+  ini.replace(ini.find("fracture = false"), 16, "fracture = true");
+  const GatherCheck c =
+      gather_through_fracture(ini + "max_strain = 0.08\n[materials]\nbinder = " + material + "\n");
+  ASSERT_GT(c.ultimate_strain_breaks, 0u);
+  EXPECT_EQ(c.mismatches, 0);
 }

@@ -324,10 +324,9 @@ void Solver::build_sweep() {
   runs.zeros.assign(longest, 0.0);
   runs.zero_states.assign(longest, std::uint8_t(PairState::Linked));
   runs.needs_finish.assign(pairs.size(), 0);
-  wavefront_ = std::make_unique<Wavefront>(
-      std::vector<StageKind>{StageKind::Automaton, StageKind::Pair, StageKind::Automaton,
-                             StageKind::Pair, StageKind::Automaton, StageKind::Pair,
-                             StageKind::Automaton});
+  wavefront_ = std::make_unique<Wavefront>(std::vector<StageKind>{
+      StageKind::Automaton, StageKind::Pair, StageKind::Automaton, StageKind::Pair,
+      StageKind::Automaton, StageKind::Pair, StageKind::Automaton});
   regather_chunk_.assign(chunk_count_, 0);
   sweep_stage_s_.assign(std::size_t(std::max(1, settings_.threads)) * wavefront_->stage_count(),
                         0.0);
@@ -597,10 +596,9 @@ void Solver::fused_sweep(double lf_mid, const stages::StepClock& clock) {
   // The stages interleave: their wall time is the sweep's, shared by the time spent in each.
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  constexpr StepStage kSweepStage[] = {StepStage::Drift,      StepStage::Kinematics,
-                                       StepStage::MeanStress, StepStage::PairUpdate,
-                                       StepStage::Automata,   StepStage::BondForces,
-                                       StepStage::GatherKick};
+  constexpr StepStage kSweepStage[] = {
+      StepStage::Drift,    StepStage::Kinematics, StepStage::MeanStress, StepStage::PairUpdate,
+      StepStage::Automata, StepStage::BondForces, StepStage::GatherKick};
   static_assert(std::size(kSweepStage) == sweep.size());
   double busy = 0;
   for (double sec : sweep_stage_s_) busy += sec;

@@ -175,8 +175,9 @@ class Solver {
   std::vector<std::size_t> chunk_begin_;               ///< chunk_count_ + 1 automaton offsets
   std::vector<std::size_t> pair_chunk_begin_;          ///< chunk_count_ + 1 pair offsets
   std::vector<std::vector<BreakEvent>> chunk_breaks_;  ///< this step's breaks, per chunk
-  std::vector<double> chunk_move2_;    ///< largest squared move since the last rebuild, per chunk
-  std::vector<std::uint8_t> regather_chunk_;  ///< chunks whose lattice forces changed after the sweep
+  std::vector<double> chunk_move2_;  ///< largest squared move since the last rebuild, per chunk
+  std::vector<std::uint8_t>
+      regather_chunk_;                 ///< chunks whose lattice forces changed after the sweep
   std::vector<double> sweep_stage_s_;  ///< per thread and stage, seconds of the current sweep
   std::unique_ptr<Wavefront> wavefront_;
   std::vector<std::uint32_t> ext_touched_;  ///< automata a cylinder pushes this step (sorted)
