@@ -74,6 +74,13 @@ def main():
     r = run(common + ["--tier", "smoke"])
     assert r.returncode == 0, r.stderr[-3000:]
     assert "reused" in r.stderr or "reusing" in r.stderr, r.stderr[-2000:]
+    # A report of the runs on disk keeps their own record: a --report-only invocation on another
+    # rank count ran nothing, so the cost table still names the ranks the parts ran on.
+    r = run(common + ["--tier", "smoke", "--report-only", "--ranks", "3", "--quiet"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    with open(os.path.join(runs, "parts.json")) as f:
+        logged = json.load(f)
+    assert all(e["ranks"] == 1 for e in logged.values()), logged
     print("paper-study smoke: ok")
 
 
