@@ -144,8 +144,11 @@ def main():
         entry = {"command": " ".join(shlex.quote(c) for c in cmd), "seeds": plan["seeds"],
                  "describe": plan["describe"], "ranks": a.ranks}
         if a.report_only:
-            entry = {**log.get(name, {}), **{k: v for k, v in entry.items() if k != "command"},
-                     "command": log.get(name, {}).get("command", entry["command"])}
+            # The runs' own record (command, ranks) stays: this invocation ran nothing.
+            logged = log.get(name, {})
+            entry = {**logged, **{k: v for k, v in entry.items() if k not in ("command", "ranks")},
+                     "command": logged.get("command", entry["command"]),
+                     "ranks": logged.get("ranks", entry["ranks"])}
         else:
             if not a.quiet:
                 print(f"== part {name}: {plan['describe']}", file=sys.stderr)
