@@ -57,6 +57,17 @@ min_gap_um = 0.3
 automaton_size_um = 0.4
 )";
 
+/// The [bending] section that bends kSmallCompositeBeamScene to 4° (span 36 µm, 3 µm cylinders,
+/// 4 m/s): appended after the test's own [mca] keys.
+inline constexpr const char* kSmallBeamBendingTo4Deg = R"(
+[bending]
+span_um = 36
+support_radius_um = 3
+mandrel_radius_um = 3
+velocity_m_per_s = 4
+max_angle_deg = 4
+)";
+
 /// The largest |E(t) − E(0)| / E(0) of the total mechanical energy over `steps` steps, sampled
 /// every `every` steps: the stability measure of the time-step tests (a stable step keeps it
 /// bounded, an unstable one grows it exponentially).

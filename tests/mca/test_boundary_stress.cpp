@@ -383,14 +383,7 @@ struct LedgerRun {
 LedgerRun bend_small_beam(const char* boundary_stress) {
   std::string ini = std::string(test_support::kSmallCompositeBeamScene) + "boundary_stress = ";
   ini += boundary_stress;
-  ini += R"(
-[bending]
-span_um = 36
-support_radius_um = 3
-mandrel_radius_um = 3
-velocity_m_per_s = 4
-max_angle_deg = 4
-)";
+  ini += test_support::kSmallBeamBendingTo4Deg;
   test_support::SceneRun run(test_support::scene_from_ini(ini));
   while (!run.scenario->finished(*run.solver)) {
     run.solver->run_steps(20);

@@ -197,14 +197,8 @@ TEST(KernelLayout, EveryAutomatonKicksWithTheForcesOfItsPairsAfterADeferredBreak
   // The composite beam bent with the patch fit: its first bonds break at the tension face, in the
   // deferred test.
   const GatherCheck c = gather_through_fracture(
-      std::string(test_support::kSmallCompositeBeamScene) + "boundary_stress = patch_fit\n" + R"(
-[bending]
-span_um = 36
-support_radius_um = 3
-mandrel_radius_um = 3
-velocity_m_per_s = 4
-max_angle_deg = 4
-)");
+      std::string(test_support::kSmallCompositeBeamScene) + "boundary_stress = patch_fit" +
+      test_support::kSmallBeamBendingTo4Deg);
   ASSERT_GT(c.checked_breaks, 5u);  // the beam breaks: the test saw the post-sweep changes
   EXPECT_EQ(c.mismatches, 0);
 }
