@@ -146,8 +146,7 @@ def main():
         if a.report_only:
             # The runs' own record (command, ranks) stays: this invocation ran nothing.
             logged = log.get(name, {})
-            entry = {**logged, **{k: v for k, v in entry.items() if k not in ("command", "ranks")},
-                     "command": logged.get("command", entry["command"]),
+            entry = {**logged, **entry, "command": logged.get("command", entry["command"]),
                      "ranks": logged.get("ranks", entry["ranks"])}
         else:
             if not a.quiet:

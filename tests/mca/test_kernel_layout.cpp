@@ -215,7 +215,8 @@ TEST(KernelLayout, EveryAutomatonKicksWithTheForcesOfItsPairsAfterAnUltimateStra
          "ultimate_strain = 0.03\ntensile_strength_MPa = 5000\nstrength_ratio = 3\n";
   }
   std::string ini = test_support::kBinderBarScene;
-  ini.replace(ini.find("fracture = false"), 16, "fracture = true");
+  const std::string off = "fracture = false";
+  ini.replace(ini.find(off), off.size(), "fracture = true");
   const GatherCheck c =
       gather_through_fracture(ini + "max_strain = 0.08\n[materials]\nbinder = " + material + "\n");
   ASSERT_GT(c.ultimate_strain_breaks, 0u);
